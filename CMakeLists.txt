@@ -1,0 +1,51 @@
+# argus: DDS services for foveated surveillance and vision-only UAV navigation.
+cmake_minimum_required(VERSION 3.25)
+project(argus VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# All binaries in build/bin, so that a binary finds the DDS profiles and IDL files at
+# <bin>/../share/argus in the build tree exactly as in an installed tree.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(ARGUS_GEN_DIR ${CMAKE_BINARY_DIR}/gen)
+set(ARGUS_SHARE_DIR ${CMAKE_BINARY_DIR}/share/argus)
+
+option(ARGUS_BUILD_TESTS "Build the unit and integration tests" ON)
+option(ARGUS_BUILD_BENCH "Build the benchmarks under tests/bench (not run by ctest)" ON)
+set(ARGUS_SANITIZE "" CACHE STRING "Sanitizers for all code, e.g. address,undefined")
+
+if(ARGUS_SANITIZE)
+  add_compile_options(-fsanitize=${ARGUS_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ARGUS_SANITIZE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(ArgusWarnings)
+include(ArgusIdl)
+include(ArgusVersion)
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(Protobuf 3.21 REQUIRED)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(services)
+add_subdirectory(deploy)
+
+if(ARGUS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

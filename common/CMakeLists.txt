@@ -1,0 +1,5 @@
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(dds)
+add_subdirectory(app)
+add_subdirectory(convert)

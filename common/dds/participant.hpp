@@ -1,0 +1,78 @@
+#pragma once
+// One DDS participant per process, RAII. Writers and readers are created through it and must
+// not outlive it. The participant loads the argus XML profile before asking for any QoS
+// (Fast DDS ignores XML profiles for default QoS unless they were loaded first).
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace argus::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// Value of ParticipantOptions::profiles_file that skips the argus profile (comparisons only).
+inline constexpr const char* kFastDdsDefaultProfile = "fastdds-default";
+
+struct ParticipantOptions {
+  uint32_t domain_id = 0;
+  /// XML profile file; empty = ARGUS_DDS_PROFILES, else <exe>/../share/argus/profiles/
+  /// argus_default.xml. kFastDdsDefaultProfile = Fast DDS' built-in defaults.
+  std::string profiles_file;
+  /// Participant name seen in discovery (the service instance name).
+  std::string name = "argus";
+};
+
+/// Domain id by precedence: the flag, then ARGUS_DOMAIN, then the config value. Throws a
+/// usage error for an ARGUS_DOMAIN that is not a number in [0, 232].
+[[nodiscard]] uint32_t resolve_domain(std::optional<uint32_t> flag, uint32_t config_value);
+
+/// The profile file resolve would load for `configured` (see ParticipantOptions).
+[[nodiscard]] std::string resolve_profiles_file(const std::string& configured);
+
+class Participant {
+ public:
+  /// Throws argus::Error (runtime) when the participant cannot be created, (usage) when the
+  /// profile file is missing or invalid.
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  [[nodiscard]] fdds::DomainParticipant* native() const { return participant_; }
+  [[nodiscard]] uint32_t domain_id() const { return domain_id_; }
+  [[nodiscard]] bool uses_argus_profile() const { return argus_profile_; }
+
+  /// The topic `name` of type `type` (registered on first use with TypeInformation and
+  /// TypeObject auto-fill off, so that other vendors' DDS can match). Throws on a type clash.
+  fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
+
+  /// QoS of a named profile in the XML; with the Fast DDS default profile, its defaults.
+  [[nodiscard]] fdds::DataWriterQos writer_qos(const std::string& profile) const;
+  [[nodiscard]] fdds::DataReaderQos reader_qos(const std::string& profile) const;
+
+  [[nodiscard]] fdds::Publisher* publisher() const { return publisher_; }
+  [[nodiscard]] fdds::Subscriber* subscriber() const { return subscriber_; }
+
+ private:
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  uint32_t domain_id_ = 0;
+  bool argus_profile_ = true;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;      // guarded by mutex_
+  std::map<std::string, fdds::TypeSupport> types_;  // guarded by mutex_
+};
+
+}  // namespace argus::dds

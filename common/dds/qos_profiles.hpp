@@ -1,0 +1,17 @@
+#pragma once
+// Names of the QoS profiles in deploy/profiles/argus_default.xml. Code picks a profile by
+// name; the QoS values themselves live only in the XML (DESIGN.md rule 4).
+
+namespace argus::qos {
+
+inline constexpr const char* kParticipant = "argus_participant";
+/// Images and other large samples for live consumers (reliable, keep-last, data-sharing).
+inline constexpr const char* kImageStream = "image_stream";
+/// Small periodic data: state, commands, tracks.
+inline constexpr const char* kStateStream = "state_stream";
+/// ServiceStatus heartbeat: transient-local, liveliness lease.
+inline constexpr const char* kStatus = "status";
+/// Recorder, replay, lockstep: reliable keep-all.
+inline constexpr const char* kLossless = "lossless";
+
+}  // namespace argus::qos

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package argus needs to build, test and run. Idempotent: packages
+# already present are left alone, and apt-get runs only when something is missing.
+# Usage (as root): deploy/setup.sh
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git
+  # DDS: Fast DDS 2.9, its CDR library, the IDL code generator and the `fastdds` tool
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # algorithms and images
+  libeigen3-dev libopencv-dev
+  # configuration (protobuf text format) and command line
+  libprotobuf-dev protobuf-compiler libcli11-dev nlohmann-json3-dev
+  # recordings: chunk compression
+  libzstd-dev liblz4-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # real test data: vtest.avi, tree.avi, rubberwhale1/2.png
+  opencv-doc
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup: missing packages: ${missing[*]}" >&2
+  echo "setup: run this script as root (or install them with sudo apt-get install)" >&2
+  exit 1
+fi
+
+echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup: done"

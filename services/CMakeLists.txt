@@ -1,0 +1,2 @@
+add_subdirectory(camera_source)
+add_subdirectory(image_probe)

@@ -1,0 +1,225 @@
+#include "services/camera_source/node.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/convert/geometry.hpp"
+#include "common/convert/image.hpp"
+#include "common/core/geometry.hpp"
+#include "common/core/log.hpp"
+#include "common/core/time.hpp"
+
+namespace argus::camera {
+
+std::string camera_info_topic_for(const config::CameraSourceConfig& cfg) {
+  if (!cfg.camera_info_topic().empty()) return cfg.camera_info_topic();
+  const std::string& image = cfg.image_topic();
+  const auto slash = image.rfind('/');
+  return slash == std::string::npos ? "camera_info" : image.substr(0, slash) + "/camera_info";
+}
+
+SourceParams source_params(const config::CameraSourceConfig& cfg) {
+  SourceParams p;
+  p.max_consecutive_failures = static_cast<int>(cfg.max_consecutive_failures());
+  const auto& t = cfg.moving_texture();
+  p.moving_texture.width_px = static_cast<int>(t.width_px());
+  p.moving_texture.height_px = static_cast<int>(t.height_px());
+  p.moving_texture.seed = t.seed();
+  p.moving_texture.vx_px_per_frame = t.vx_px_per_frame();
+  p.moving_texture.vy_px_per_frame = t.vy_px_per_frame();
+  p.moving_texture.rotation_rad_per_frame = geometry::deg_to_rad(t.rotation_deg_per_frame());
+  p.moving_texture.scale_per_frame = t.scale_per_frame();
+  p.moving_texture.noise_stddev = t.noise_stddev();
+  p.moving_texture.colour = t.colour();
+  return p;
+}
+
+FrameFormat frame_format(const config::CameraSourceConfig& cfg) {
+  FrameFormat f;
+  f.width_px = static_cast<int>(cfg.output().width_px());
+  f.height_px = static_cast<int>(cfg.output().height_px());
+  switch (cfg.output().encoding()) {
+    case config::CameraSourceConfig::Output::BGR8: f.encoding = Encoding::kBgr8; break;
+    case config::CameraSourceConfig::Output::RGB8: f.encoding = Encoding::kRgb8; break;
+    case config::CameraSourceConfig::Output::MONO8: f.encoding = Encoding::kMono8; break;
+    default: f.encoding = Encoding::kKeep; break;
+  }
+  return f;
+}
+
+IntrinsicsParams intrinsics_params(const config::CameraSourceConfig& cfg) {
+  const auto& k = cfg.intrinsics();
+  IntrinsicsParams p;
+  p.hfov_rad = geometry::deg_to_rad(k.hfov_deg());
+  p.fx_px = k.fx_px();
+  p.fy_px = k.fy_px();
+  p.cx_px = k.cx_px();
+  p.cy_px = k.cy_px();
+  for (int i = 0; i < k.distortion_size() && i < 5; ++i) {
+    p.distortion[static_cast<size_t>(i)] = k.distortion(i);
+  }
+  return p;
+}
+
+std::string format_summary(const std::string& binary, const RunSummary& s) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << binary << ": published " << s.published << " frames";
+  if (!s.last_format.empty()) out << " (" << s.last_format << ")";
+  out << " in " << s.elapsed_s << " s";
+  if (s.elapsed_s > 0) out << " (" << static_cast<double>(s.published) / s.elapsed_s << " Hz)";
+  out << ", " << s.failed << " failed to decode";
+  if (s.late > 0) out << ", " << s.late << " late";
+  if (s.loops > 0) out << ", " << s.loops << " loops";
+  if (s.announced && s.loops == 0) {
+    const int64_t seen = static_cast<int64_t>(s.published + s.failed);
+    if (!s.ended_by_signal && seen < *s.announced) {
+      out << ", stream ended after " << seen << " of " << *s.announced << " announced frames";
+    }
+  }
+  if (s.ended_by_signal) out << ", stopped by signal";
+  return out.str();
+}
+
+namespace {
+dds::ParticipantOptions participant_options(const config::CameraSourceConfig& cfg,
+                                            uint32_t domain) {
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.profiles_file = cfg.dds().profiles_file();
+  o.name = cfg.name();
+  return o;
+}
+}  // namespace
+
+CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id,
+                       app::ShutdownSignal& shutdown)
+    : cfg_(cfg),
+      shutdown_(shutdown),
+      // The source first: a missing file is reported before any DDS entity exists.
+      source_(open_source(parse_source_spec(cfg.source()), source_params(cfg))),
+      format_(frame_format(cfg)),
+      intrinsics_(intrinsics_params(cfg)),
+      participant_(participant_options(cfg, domain_id)),
+      status_(participant_, cfg.name(), cfg.dds().status_period_s()),
+      image_writer_(participant_, cfg.image_topic(), cfg.qos_profile()),
+      info_writer_(participant_, camera_info_topic_for(cfg), cfg.qos_profile()) {
+  const std::string frame_id = cfg.frame_id().empty() ? cfg.name() : cfg.frame_id();
+  image_msg_.header().frame_id(frame_id);
+  info_msg_.header().frame_id(frame_id);
+  const auto& p = cfg.pose();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = geometry::quaternion_from_rpy(geometry::deg_to_rad(p.roll_deg()),
+                                             geometry::deg_to_rad(p.pitch_deg()),
+                                             geometry::deg_to_rad(p.yaw_deg()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.x_m(), p.y_m(), p.z_m());
+  info_msg_.T_world_camera(convert::to_msg(T));
+  ARGUS_INFO("source: " << source_->describe());
+  ARGUS_INFO("publishing on '" << cfg.image_topic() << "' and '" << camera_info_topic_for(cfg)
+                               << "', domain " << domain_id << ", "
+                               << (cfg.rate_hz() > 0 ? std::to_string(cfg.rate_hz()) + " Hz"
+                                                     : std::string("as fast as possible")));
+}
+
+void CameraNode::publish(const cv::Mat& frame, const std::string& encoding) {
+  // One stamp for the pair: consumers match CameraInfo to Image by exact stamp.
+  const int64_t stamp = time::wall_clock_ns();
+  image_msg_.header().stamp_ns(stamp);
+  image_msg_.header().seq(seq_);
+  convert::to_msg(frame, encoding, image_msg_);
+
+  info_msg_.header().stamp_ns(stamp);
+  info_msg_.header().seq(seq_);
+  if (info_msg_.width_px() != static_cast<uint32_t>(frame.cols) ||
+      info_msg_.height_px() != static_cast<uint32_t>(frame.rows)) {
+    const Intrinsics k = make_intrinsics(intrinsics_, frame.cols, frame.rows);
+    info_msg_.width_px(static_cast<uint32_t>(frame.cols));
+    info_msg_.height_px(static_cast<uint32_t>(frame.rows));
+    info_msg_.fx_px(k.fx_px);
+    info_msg_.fy_px(k.fy_px);
+    info_msg_.cx_px(k.cx_px);
+    info_msg_.cy_px(k.cy_px);
+    info_msg_.distortion(k.distortion);
+  }
+  if (!image_writer_.write(image_msg_)) ARGUS_WARN("image " << seq_ << " could not be written");
+  if (!info_writer_.write(info_msg_)) ARGUS_WARN("camera_info " << seq_ << " could not be written");
+  ++seq_;
+  status_.add_out(2);
+}
+
+RunSummary CameraNode::run() {
+  RunSummary s;
+  s.announced = source_->announced_frames();
+  if (cfg_.wait_for_subscribers() > 0) {
+    const int want = static_cast<int>(cfg_.wait_for_subscribers());
+    ARGUS_INFO("waiting for " << want << " subscriber(s) on '" << cfg_.image_topic() << "'");
+    while (!shutdown_.requested() &&
+           !image_writer_.wait_for_matched(want, std::chrono::milliseconds(100))) {
+    }
+  }
+  status_.set_state(msg::SERVICE_RUNNING, "publishing " + source_->describe());
+
+  const int64_t period = time::period_ns(cfg_.rate_hz());
+  const auto start = std::chrono::steady_clock::now();
+  auto deadline = start;
+  cv::Mat raw, formatted;
+  bool warned_failures = false;
+  while (!shutdown_.requested()) {
+    if (cfg_.max_frames() > 0 && s.published >= cfg_.max_frames()) break;
+    const ReadResult r = source_->read(raw);
+    if (r == ReadResult::kEnd) {
+      if (cfg_.loop() && s.published > 0 && source_->rewind()) {
+        ++s.loops;
+        continue;
+      }
+      break;
+    }
+    if (r == ReadResult::kFailed) {
+      ++s.failed;
+      status_.add_input_error();
+      if (!warned_failures) {
+        ARGUS_WARN("a frame failed to decode and was skipped (further ones are counted)");
+        warned_failures = true;
+        status_.set_state(msg::SERVICE_DEGRADED, "frames fail to decode");
+      }
+      continue;
+    }
+    std::string encoding;
+    try {
+      encoding = format_frame(raw, format_, formatted);
+    } catch (const cv::Exception& e) {
+      ++s.failed;
+      status_.add_input_error();
+      ARGUS_WARN("frame " << (s.published + s.failed) << " cannot be converted: " << e.what());
+      continue;
+    }
+    if (period > 0) {
+      if (shutdown_.wait_until(deadline)) break;
+      deadline += std::chrono::nanoseconds(period);
+      const auto now = std::chrono::steady_clock::now();
+      if (now > deadline) {
+        // More than a period behind: count it and restart the schedule rather than burst.
+        ++s.late;
+        deadline = now;
+      }
+    }
+    publish(formatted, encoding);
+    status_.add_in();
+    ++s.published;
+    if (s.last_format.empty()) {
+      s.last_format = std::to_string(formatted.cols) + "x" + std::to_string(formatted.rows) +
+                      " " + encoding;
+    }
+  }
+  s.ended_by_signal = shutdown_.signal_number() != 0;
+  s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  status_.set_state(msg::SERVICE_STOPPING, s.ended_by_signal ? "stop signal" : "end of stream");
+  // Let reliable readers fetch the last frames before the writers go away.
+  image_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  info_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  return s;
+}
+
+}  // namespace argus::camera

@@ -1,0 +1,67 @@
+#pragma once
+// argus-camera's DDS node: reads frames from a FrameSource, formats them, and publishes Image
+// and CameraInfo with one stamp and sequence, paced at the configured rate.
+
+#include <memory>
+
+#include "argus/msg/sensorPubSubTypes.h"
+#include "camera_source.pb.h"
+#include "common/app/shutdown.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "services/camera_source/core/frame_format.hpp"
+#include "services/camera_source/core/intrinsics.hpp"
+#include "services/camera_source/sources/frame_source.hpp"
+#include "services/camera_source/sources/source_spec.hpp"
+
+namespace argus::camera {
+
+/// What a run did; printed as the summary line.
+struct RunSummary {
+  uint64_t published = 0;       ///< frames published
+  uint64_t failed = 0;          ///< frames that failed to decode or convert (skipped)
+  uint64_t late = 0;            ///< frames published more than one period after their slot
+  uint64_t loops = 0;           ///< times the source started again (--loop)
+  std::optional<int64_t> announced;  ///< frames the source announced, if it did
+  bool ended_by_signal = false;
+  double elapsed_s = 0;
+  std::string last_format;      ///< "768x576 bgr8"
+};
+
+/// The CameraInfo topic: the config's, else the image topic's sibling ".../camera_info".
+[[nodiscard]] std::string camera_info_topic_for(const config::CameraSourceConfig& cfg);
+
+/// Core parameters from the config message (the one place the mapping lives).
+[[nodiscard]] SourceParams source_params(const config::CameraSourceConfig& cfg);
+[[nodiscard]] FrameFormat frame_format(const config::CameraSourceConfig& cfg);
+[[nodiscard]] IntrinsicsParams intrinsics_params(const config::CameraSourceConfig& cfg);
+
+/// The summary line printed at the end of a run.
+[[nodiscard]] std::string format_summary(const std::string& binary, const RunSummary& s);
+
+class CameraNode {
+ public:
+  CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id,
+             app::ShutdownSignal& shutdown);
+  /// Publishes until the source ends, max_frames, or a stop signal.
+  RunSummary run();
+
+ private:
+  void publish(const cv::Mat& frame, const std::string& encoding);
+
+  config::CameraSourceConfig cfg_;
+  app::ShutdownSignal& shutdown_;
+  std::unique_ptr<FrameSource> source_;
+  FrameFormat format_;
+  IntrinsicsParams intrinsics_;
+  dds::Participant participant_;
+  dds::StatusPublisher status_;
+  dds::Writer<msg::ImagePubSubType> image_writer_;
+  dds::Writer<msg::CameraInfoPubSubType> info_writer_;
+  msg::Image image_msg_;      // reused every frame: the data buffer keeps its capacity
+  msg::CameraInfo info_msg_;
+  uint64_t seq_ = 0;
+};
+
+}  // namespace argus::camera
