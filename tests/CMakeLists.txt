@@ -1,5 +1,6 @@
 # Integration tests (multi-process, real DDS) and benchmarks. Unit tests live beside their
 # libraries under <lib>/test/.
+add_subdirectory(support)
 add_subdirectory(integration)
 if(ARGUS_BUILD_BENCH)
   add_subdirectory(bench)

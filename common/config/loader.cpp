@@ -275,7 +275,8 @@ std::string LoadedConfig::locate(const std::string& field_path) const {
     if (f == nullptr) break;
     const int index = f->is_repeated() ? std::max(segs[i].index, 0) : -1;
     if (i + 1 == segs.size()) {
-      loc = tree->GetLocation(f, index);
+      const auto leaf = tree->GetLocation(f, index);
+      if (leaf.line >= 0) loc = leaf;
     } else {
       // Remember the enclosing message's line in case the leaf is not written.
       const auto outer = tree->GetLocation(f, index);

@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <typeinfo>
 
 #include "common/core/error.hpp"
 #include "common/core/log.hpp"
@@ -122,6 +123,17 @@ Participant::~Participant() {
 fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string type_name = type.get_type_name();
+  if (auto it = types_.find(type_name); it != types_.end()) {
+    // One participant registers a type name once, with one serializer. A raw endpoint and a
+    // typed one of the same type would share it and overrun each other's samples.
+    const fdds::TopicDataType& have = *it->second.get();
+    const fdds::TopicDataType& want = *type.get();
+    if (typeid(have) != typeid(want)) {
+      throw runtime_error("type " + type_name +
+                          " is already registered with another type support in this "
+                          "participant: use a separate participant for raw endpoints");
+    }
+  }
   if (auto it = topics_.find(name); it != topics_.end()) {
     if (it->second->get_type_name() != type_name) {
       throw runtime_error("topic '" + name + "' has type " + it->second->get_type_name() +

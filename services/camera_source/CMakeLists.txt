@@ -15,8 +15,13 @@ add_library(camera_source_sources STATIC
 target_link_libraries(camera_source_sources PUBLIC camera_source_core)
 argus_warnings(camera_source_sources)
 
-add_executable(argus-camera main.cpp node.cpp)
-target_link_libraries(argus-camera PRIVATE camera_source_sources argus_app argus_convert argus_dds)
+# The DDS node around them.
+add_library(camera_source_node STATIC node.cpp)
+target_link_libraries(camera_source_node PUBLIC camera_source_sources argus_app argus_convert argus_dds)
+argus_warnings(camera_source_node)
+
+add_executable(argus-camera main.cpp)
+target_link_libraries(argus-camera PRIVATE camera_source_node)
 argus_warnings(argus-camera)
 install(TARGETS argus-camera RUNTIME DESTINATION bin)
 

@@ -1,1 +1,1 @@
-
+argus_add_gtest(NAME config_test SOURCES loader_test.cpp LIBS argus_config LABELS unit)

@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/core/checksum.hpp"
+#include "common/core/error.hpp"
+#include "common/core/geometry.hpp"
+#include "common/core/log.hpp"
+#include "common/core/time.hpp"
+
+namespace argus {
+namespace {
+
+TEST(Fnv1a64, MatchesPublishedTestVectors) {
+  // Reference values of the FNV-1a 64-bit specification.
+  EXPECT_EQ(fnv1a64({}), 0xcbf29ce484222325ULL);
+  const std::string a = "a";
+  EXPECT_EQ(fnv1a64({reinterpret_cast<const uint8_t*>(a.data()), a.size()}),
+            0xaf63dc4c8601ec8cULL);
+  const std::string foobar = "foobar";
+  EXPECT_EQ(fnv1a64({reinterpret_cast<const uint8_t*>(foobar.data()), foobar.size()}),
+            0x85944171f73967e8ULL);
+}
+
+TEST(Time, ConvertsBetweenSecondsAndNanoseconds) {
+  EXPECT_EQ(time::s_to_ns(1.5), 1'500'000'000);
+  EXPECT_EQ(time::s_to_ns(-0.25), -250'000'000);
+  EXPECT_DOUBLE_EQ(time::ns_to_s(2'000'000'000), 2.0);
+  EXPECT_DOUBLE_EQ(time::ns_to_ms(1'500'000), 1.5);
+}
+
+TEST(Time, PeriodOfRate) {
+  EXPECT_EQ(time::period_ns(30.0), 33'333'333);
+  EXPECT_EQ(time::period_ns(1000.0), 1'000'000);
+  EXPECT_EQ(time::period_ns(0.0), 0);   // as fast as possible
+  EXPECT_EQ(time::period_ns(-1.0), 0);
+}
+
+TEST(Time, ClocksAdvance) {
+  const int64_t m0 = time::monotonic_ns();
+  const int64_t w0 = time::wall_clock_ns();
+  EXPECT_GE(time::monotonic_ns(), m0);
+  EXPECT_GT(w0, 1'600'000'000LL * time::kNsPerSec);  // after 2020: an epoch clock
+}
+
+TEST(Log, ParsesLevelNames) {
+  log::Level l{};
+  ASSERT_TRUE(log::parse_level("warn", &l));
+  EXPECT_EQ(l, log::Level::kWarn);
+  ASSERT_TRUE(log::parse_level("debug", &l));
+  EXPECT_EQ(l, log::Level::kDebug);
+  EXPECT_FALSE(log::parse_level("verbose", &l));
+  EXPECT_FALSE(log::parse_level("", &l));
+}
+
+TEST(Log, LevelFiltersRecords) {
+  const log::Level saved = log::level();
+  log::set_level(log::Level::kError);
+  int evaluated = 0;
+  ARGUS_INFO("not evaluated " << ++evaluated);
+  EXPECT_EQ(evaluated, 0);  // the stream expression of a filtered record never runs
+  ARGUS_ERROR("evaluated " << ++evaluated);
+  EXPECT_EQ(evaluated, 1);
+  log::set_level(saved);
+}
+
+TEST(Error, CarriesItsExitCode) {
+  const Error u = usage_error("bad flag");
+  EXPECT_EQ(u.code(), ExitCode::kUsage);
+  EXPECT_EQ(static_cast<int>(u.code()), 2);
+  EXPECT_STREQ(u.what(), "bad flag");
+  EXPECT_EQ(static_cast<int>(runtime_error("x").code()), 1);
+}
+
+TEST(Geometry, QuaternionFromRpyFollowsZyxConvention) {
+  // Yaw of 90 degrees maps x onto y.
+  const auto q = geometry::quaternion_from_rpy(0, 0, geometry::deg_to_rad(90));
+  const Eigen::Vector3d v = q * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(v.x(), 0.0, 1e-12);
+  EXPECT_NEAR(v.y(), 1.0, 1e-12);
+  // Roll, then pitch, then yaw (R = Rz Ry Rx): compare with the product of single rotations.
+  const double r = 0.1, p = -0.4, y = 1.2;
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  EXPECT_TRUE(geometry::quaternion_from_rpy(r, p, y).toRotationMatrix().isApprox(expected, 1e-12));
+}
+
+}  // namespace
+}  // namespace argus

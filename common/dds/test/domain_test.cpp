@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "common/core/error.hpp"
+#include "common/dds/participant.hpp"
+
+namespace argus::dds {
+namespace {
+
+// ARGUS_DOMAIN is process-global: each test sets and restores it.
+class DomainTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const char* v = std::getenv("ARGUS_DOMAIN")) saved_ = v;
+    ::unsetenv("ARGUS_DOMAIN");
+  }
+  void TearDown() override {
+    if (saved_.empty()) ::unsetenv("ARGUS_DOMAIN");
+    else ::setenv("ARGUS_DOMAIN", saved_.c_str(), 1);
+  }
+  std::string saved_;
+};
+
+TEST_F(DomainTest, ConfigValueWhenNothingElse) { EXPECT_EQ(resolve_domain(std::nullopt, 7), 7u); }
+
+TEST_F(DomainTest, EnvironmentBeatsConfig) {
+  ::setenv("ARGUS_DOMAIN", "12", 1);
+  EXPECT_EQ(resolve_domain(std::nullopt, 7), 12u);
+}
+
+TEST_F(DomainTest, FlagBeatsEnvironment) {
+  ::setenv("ARGUS_DOMAIN", "12", 1);
+  EXPECT_EQ(resolve_domain(3u, 7), 3u);
+}
+
+TEST_F(DomainTest, BadEnvironmentIsAUsageError) {
+  for (const char* bad : {"abc", "12x", "-1", "233"}) {
+    ::setenv("ARGUS_DOMAIN", bad, 1);
+    try {
+      (void)resolve_domain(std::nullopt, 0);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kUsage);
+      EXPECT_NE(std::string(e.what()).find("ARGUS_DOMAIN"), std::string::npos);
+    }
+  }
+}
+
+TEST_F(DomainTest, DomainAbove232IsRejected) {
+  EXPECT_THROW((void)resolve_domain(233u, 0), Error);
+}
+
+TEST(ProfilesFile, MissingFileIsAUsageErrorNamingIt) {
+  ParticipantOptions o;
+  o.profiles_file = "/nonexistent/argus.xml";
+  try {
+    Participant p(o);
+    FAIL() << "participant created without its profile";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kUsage);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/argus.xml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace argus::dds

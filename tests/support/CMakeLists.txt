@@ -1,0 +1,8 @@
+# Test support: random DDS domains, child processes, /dev/shm bookkeeping.
+add_library(argus_test_support STATIC process.cpp domain.cpp)
+target_include_directories(argus_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(argus_test_support PUBLIC argus_core)
+target_compile_definitions(argus_test_support PUBLIC
+  ARGUS_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  ARGUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+argus_warnings(argus_test_support)

@@ -1,0 +1,52 @@
+#pragma once
+// Child processes for multi-process tests: start a binary with arguments and environment,
+// capture its stdout and stderr into files, wait with a timeout, signal, and always reap it
+// (the destructor kills what is still running, so no test leaves orphans).
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace argus::test {
+
+class Process {
+ public:
+  /// Starts `binary` (a path) with `args`; `env` entries are added to this process'
+  /// environment. Output goes to temp files read by out() / err().
+  Process(const std::string& binary, const std::vector<std::string>& args,
+          const std::map<std::string, std::string>& env = {});
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  [[nodiscard]] pid_t pid() const { return pid_; }
+  /// Waits for the exit; the exit code (128 + signal if killed by one), nullopt on timeout.
+  std::optional<int> wait(std::chrono::milliseconds timeout);
+  [[nodiscard]] bool running();
+  void signal(int sig);
+  /// Everything the process wrote so far.
+  [[nodiscard]] std::string out() const;
+  [[nodiscard]] std::string err() const;
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+  std::string out_path_, err_path_;
+};
+
+/// Path of an argus binary in the build tree ("argus-camera").
+[[nodiscard]] std::string binary_path(const std::string& name);
+
+/// The /dev/shm files a running process has mapped (its DDS segments, pools, semaphores).
+[[nodiscard]] std::set<std::string> mapped_shm_files(pid_t pid);
+
+/// Polls `condition` every 20 ms until it holds or `timeout` passes.
+bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout);
+
+}  // namespace argus::test
