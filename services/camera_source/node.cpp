@@ -117,10 +117,11 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
   T.translation() = Eigen::Vector3d(p.x_m(), p.y_m(), p.z_m());
   info_msg_.T_world_camera(convert::to_msg(T));
   ARGUS_INFO("source: " << source_->describe());
+  std::ostringstream rate;
+  if (cfg.rate_hz() > 0) rate << cfg.rate_hz() << " Hz";
+  else rate << "as fast as possible";
   ARGUS_INFO("publishing on '" << cfg.image_topic() << "' and '" << camera_info_topic_for(cfg)
-                               << "', domain " << domain_id << ", "
-                               << (cfg.rate_hz() > 0 ? std::to_string(cfg.rate_hz()) + " Hz"
-                                                     : std::string("as fast as possible")));
+                               << "', domain " << domain_id << ", " << rate.str());
 }
 
 void CameraNode::publish(const cv::Mat& frame, const std::string& encoding) {

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The quick start: set up, build, and run the demo or the tests.
+#
+#   deploy/run.sh demo    camera_source publishes the synthetic scene, a subscriber prints it
+#   deploy/run.sh test    every unit and integration test (what CI runs)
+#   deploy/run.sh build   set up and build only
+#
+# Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo),
+# ARGUS_SANITIZE (e.g. address,undefined), ARGUS_DOMAIN (demo domain, default 42).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+build="${BUILD_DIR:-$root/build}"
+cmd="${1:-}"
+
+usage() {
+  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  exit 2
+}
+
+setup_and_build() {
+  "$here/setup.sh"
+  cmake -S "$root" -B "$build" -G Ninja \
+    -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}" \
+    -DARGUS_SANITIZE="${ARGUS_SANITIZE:-}" > "$build.configure.log" 2>&1 \
+    || { cat "$build.configure.log"; exit 1; }
+  echo "build: compiling into $build (a first build takes a few minutes)"
+  cmake --build "$build" -j 2
+}
+
+case "$cmd" in
+  build)
+    setup_and_build
+    ;;
+  test)
+    setup_and_build
+    cd "$build"
+    ctest --output-on-failure -j 2 --timeout 300
+    ;;
+  demo)
+    setup_and_build
+    export ARGUS_DOMAIN="${ARGUS_DOMAIN:-42}"
+    bin="$build/bin"
+    echo "demo: argus-camera (synthetic moving texture, 30 Hz, 150 frames) -> argus-image-probe, DDS domain $ARGUS_DOMAIN"
+    "$bin/argus-image-probe" --config "$here/demo/probe.pbtxt" &
+    probe=$!
+    trap 'kill -TERM $probe 2>/dev/null || true' INT TERM EXIT
+    "$bin/argus-camera" --config "$here/demo/camera_synthetic.pbtxt"
+    wait $probe
+    trap - INT TERM EXIT
+    ;;
+  *)
+    usage
+    ;;
+esac
