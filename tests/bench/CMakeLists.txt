@@ -1,1 +1,6 @@
-
+# Benchmarks: programs that print a figure beside its baseline measured in the same run.
+# Not part of ctest. Run: build/bench/transport_bench
+add_executable(transport_bench transport_bench.cpp)
+target_link_libraries(transport_bench PRIVATE argus_dds argus_test_support CLI11::CLI11)
+argus_warnings(transport_bench)
+set_target_properties(transport_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
