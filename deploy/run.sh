@@ -34,6 +34,13 @@ case "$cmd" in
     ;;
   test)
     setup_and_build
+    if [ -n "${ARGUS_SANITIZE:-}" ]; then
+      # Fast DDS 2.9 itself deletes its RTPSReader through a base of another size
+      # (new-delete-type-mismatch inside libfastrtps, not in argus): that check is off, every
+      # other AddressSanitizer check (leaks included) stays on. UB stops the test.
+      export ASAN_OPTIONS="${ASAN_OPTIONS:-new_delete_type_mismatch=0}"
+      export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+    fi
     cd "$build"
     ctest --output-on-failure -j 2 --timeout 300
     ;;

@@ -68,7 +68,7 @@ bool ServiceCli::load(google::protobuf::Message* config, config::LoadedConfig* l
   overrides.insert(overrides.end(), sets_.begin(), sets_.end());
   config::load(config_path_, overrides, config, loaded);
   if (print_config_) {
-    std::cout << config::to_text(*config);
+    std::cout << config::to_text_with_defaults(*config);
     return true;
   }
   return false;

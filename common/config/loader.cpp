@@ -257,6 +257,35 @@ void check_fields(const gp::Message& m, const std::string& prefix, const LoadedC
   }
 }
 
+// Sets every unset singular field to its default (GetX returns the default when unset),
+// recursing into messages; repeated fields stay as they are.
+void fill_defaults(gp::Message* m) {
+  const gp::Descriptor* d = m->GetDescriptor();
+  const gp::Reflection* r = m->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const gp::FieldDescriptor* f = d->field(i);
+    if (f->is_repeated()) {
+      if (f->cpp_type() == gp::FieldDescriptor::CPPTYPE_MESSAGE) {
+        for (int k = 0; k < r->FieldSize(*m, f); ++k) fill_defaults(r->MutableRepeatedMessage(m, f, k));
+      }
+      continue;
+    }
+    if (f->containing_oneof() != nullptr && !r->HasField(*m, f)) continue;
+    switch (f->cpp_type()) {
+      case gp::FieldDescriptor::CPPTYPE_MESSAGE: fill_defaults(r->MutableMessage(m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_INT32: r->SetInt32(m, f, r->GetInt32(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_INT64: r->SetInt64(m, f, r->GetInt64(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_UINT32: r->SetUInt32(m, f, r->GetUInt32(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_UINT64: r->SetUInt64(m, f, r->GetUInt64(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_DOUBLE: r->SetDouble(m, f, r->GetDouble(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_FLOAT: r->SetFloat(m, f, r->GetFloat(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_BOOL: r->SetBool(m, f, r->GetBool(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_ENUM: r->SetEnum(m, f, r->GetEnum(*m, f)); break;
+      case gp::FieldDescriptor::CPPTYPE_STRING: r->SetString(m, f, r->GetString(*m, f)); break;
+    }
+  }
+}
+
 }  // namespace
 
 std::string LoadedConfig::locate(const std::string& field_path) const {
@@ -313,6 +342,13 @@ void load(const std::string& path, const std::vector<std::string>& overrides, gp
   }
   for (const auto& spec : overrides) apply_override(spec, msg, &loaded->overrides_);
   check_fields(*msg, "", *loaded);
+}
+
+std::string to_text_with_defaults(const gp::Message& msg) {
+  std::unique_ptr<gp::Message> full(msg.New());
+  full->CopyFrom(msg);
+  fill_defaults(full.get());
+  return to_text(*full);
 }
 
 void parse_text(const std::string& text, const std::string& origin, gp::Message* msg) {

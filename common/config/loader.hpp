@@ -55,4 +55,8 @@ void parse_text(const std::string& text, const std::string& origin,
 /// The message in text format, fields in declaration order (deterministic).
 [[nodiscard]] std::string to_text(const google::protobuf::Message& msg);
 
+/// The message with every unset singular field written out at its default, in text format:
+/// the effective config a service runs with (--print-config).
+[[nodiscard]] std::string to_text_with_defaults(const google::protobuf::Message& msg);
+
 }  // namespace argus::config

@@ -166,5 +166,19 @@ TEST_F(LoaderTest, ToTextRoundTrips) {
   EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
 }
 
+TEST_F(LoaderTest, TextWithDefaultsShowsEveryField) {
+  CameraSourceConfig cfg;
+  cfg.set_rate_hz(5);
+  const std::string text = to_text_with_defaults(cfg);
+  EXPECT_NE(text.find("rate_hz: 5"), std::string::npos) << text;
+  EXPECT_NE(text.find("source: \"synthetic:moving_texture\""), std::string::npos) << text;
+  EXPECT_NE(text.find("width_px: 640"), std::string::npos) << text;  // nested default
+  // And it parses back to the same effective config.
+  CameraSourceConfig back;
+  parse_text(text, "defaults", &back);
+  EXPECT_DOUBLE_EQ(back.rate_hz(), 5);
+  EXPECT_EQ(back.moving_texture().width_px(), 640u);
+}
+
 }  // namespace
 }  // namespace argus::config
