@@ -20,10 +20,11 @@ usage() {
 
 setup_and_build() {
   "$here/setup.sh"
+  mkdir -p "$build"
   cmake -S "$root" -B "$build" -G Ninja \
     -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}" \
-    -DARGUS_SANITIZE="${ARGUS_SANITIZE:-}" > "$build.configure.log" 2>&1 \
-    || { cat "$build.configure.log"; exit 1; }
+    -DARGUS_SANITIZE="${ARGUS_SANITIZE:-}" > "$build/configure.log" 2>&1 \
+    || { cat "$build/configure.log"; exit 1; }
   echo "build: compiling into $build (a first build takes a few minutes)"
   cmake --build "$build" -j 2
 }
