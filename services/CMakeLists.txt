@@ -1,2 +1,3 @@
+add_subdirectory(argus)
 add_subdirectory(camera_source)
 add_subdirectory(image_probe)

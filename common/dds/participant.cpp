@@ -98,7 +98,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     qos = factory->get_default_participant_qos();
   }
   qos.name(options.name);
-  participant_ = factory->create_participant(options.domain_id, qos);
+  participant_ = factory->create_participant(options.domain_id, qos, options.listener,
+                                             fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw runtime_error("cannot create a DDS participant on domain " +
                         std::to_string(options.domain_id));

@@ -31,6 +31,9 @@ struct ParticipantOptions {
   std::string profiles_file;
   /// Participant name seen in discovery (the service instance name).
   std::string name = "argus";
+  /// Discovery callbacks (e.g. a DiscoveryMonitor), installed at creation with
+  /// StatusMask::none() so that readers keep their data callbacks. Must outlive the participant.
+  fdds::DomainParticipantListener* listener = nullptr;
 };
 
 /// Domain id by precedence: the flag, then ARGUS_DOMAIN, then the config value. Throws a

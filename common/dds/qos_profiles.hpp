@@ -13,5 +13,8 @@ inline constexpr const char* kStateStream = "state_stream";
 inline constexpr const char* kStatus = "status";
 /// Recorder, replay, lockstep: reliable keep-all.
 inline constexpr const char* kLossless = "lossless";
+/// Readers that only look (launcher readiness, `argus topic hz`): best effort, so they match
+/// every writer and never slow one down.
+inline constexpr const char* kMonitor = "monitor";
 
 }  // namespace argus::qos

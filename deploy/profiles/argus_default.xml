@@ -46,6 +46,9 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <!-- A reader that matches a moment after the writer (discovery is not symmetric)
+             still gets the frames sent meanwhile, up to the history depth. -->
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
@@ -57,6 +60,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -136,6 +140,18 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- Readers that only look (launcher readiness, argus topic echo/hz): best effort and
+         volatile, so they match any writer and never hold one back. -->
+    <data_reader profile_name="monitor">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>

@@ -153,6 +153,7 @@ void CameraNode::publish(const cv::Mat& frame, const std::string& encoding) {
 RunSummary CameraNode::run() {
   RunSummary s;
   s.announced = source_->announced_frames();
+  status_.set_state(msg::SERVICE_READY, "writers created");
   if (cfg_.wait_for_subscribers() > 0) {
     const int want = static_cast<int>(cfg_.wait_for_subscribers());
     ARGUS_INFO("waiting for " << want << " subscriber(s) on '" << cfg_.image_topic() << "'");
@@ -209,6 +210,15 @@ RunSummary CameraNode::run() {
     publish(formatted, encoding);
     status_.add_in();
     ++s.published;
+    if (s.published == 1 && cfg_.wait_for_subscribers() > 0) {
+      // The writer may see the match before the reader does (notes: 15-110 ms apart); frames
+      // sent in between would be overwritten in the keep-last history before the reader
+      // asks for them. Hold until the first frame is acknowledged, then stream.
+      if (!image_writer_.native()->wait_for_acknowledgments(
+              eprosima::fastrtps::Duration_t(5, 0))) {
+        ARGUS_WARN("the first frame was not acknowledged within 5 s; streaming anyway");
+      }
+    }
     if (s.last_format.empty()) {
       s.last_format = std::to_string(formatted.cols) + "x" + std::to_string(formatted.rows) +
                       " " + encoding;

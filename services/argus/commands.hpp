@@ -1,0 +1,16 @@
+#pragma once
+// The subcommands of `argus`. Each registers its options on a CLI11 subcommand and returns the
+// function that runs it (its exit code).
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace argus::cli {
+
+using Command = std::function<int()>;
+
+/// argus launch MANIFEST [--domain N] [--record FILE] [--run-root DIR] [--set F=V]
+Command add_launch(CLI::App& app);
+
+}  // namespace argus::cli

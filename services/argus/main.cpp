@@ -1,0 +1,33 @@
+// argus: the command-line front of the system.
+//
+//   argus launch deploy/demo/launch.pbtxt     run a scenario (multi-process)
+//   argus --help                              every subcommand
+
+#include <iostream>
+
+#include "common/app/service_cli.hpp"
+#include "common/core/log.hpp"
+#include "services/argus/commands.hpp"
+
+int main(int argc, char** argv) {
+  argus::log::set_service_name("argus");
+  argus::log::init_from_env();
+  CLI::App app("argus: surveillance and UAV navigation services over DDS", "argus");
+  app.set_version_flag("--version", std::string("argus ") + argus::app::version());
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 done, 1 runtime failure, 2 bad usage or config.\n"
+             "Environment: ARGUS_DOMAIN, ARGUS_DDS_PROFILES, ARGUS_LOG_LEVEL.");
+  std::vector<std::pair<CLI::App*, argus::cli::Command>> commands;
+  auto* launch = app.add_subcommand("launch", "Run the processes of a scenario manifest");
+  commands.emplace_back(launch, argus::cli::add_launch(*launch));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  for (auto& [sub, run] : commands) {
+    if (sub->parsed()) return argus::app::run_main("argus " + sub->get_name(), run);
+  }
+  return 2;
+}
