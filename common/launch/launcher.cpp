@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -312,7 +313,13 @@ int Launcher::run(app::ShutdownSignal& shutdown) {
   mux.drain(2000);
   std::set<std::string> all_shm;
   for (const auto& c : children) all_shm.insert(c.shm.begin(), c.shm.end());
-  const auto removed = remove_unused_shm_files(all_shm);
+  const auto removed = remove_unused_shm_files(all_shm, ::getpid());
+  {
+    // For whoever checks the run afterwards (the test harness): every /dev/shm file a process
+    // of this run was seen to map.
+    std::ofstream list(fs::path(run_dir_) / "shm_files.txt");
+    for (const auto& f : all_shm) list << f << "\n";
+  }
   if (!removed.empty()) {
     say("removed " + std::to_string(removed.size()) + " /dev/shm files left by stopped processes");
   }

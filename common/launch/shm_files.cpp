@@ -20,26 +20,37 @@ std::set<std::string> mapped_shm_files(pid_t pid) {
   return files;
 }
 
-std::set<std::string> shm_files_in_use() {
+std::set<std::string> shm_files_in_use(pid_t except) {
   std::set<std::string> all;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator("/proc", ec)) {
     const std::string name = entry.path().filename().string();
     if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const auto files = mapped_shm_files(static_cast<pid_t>(std::stol(name)));
+    const auto pid = static_cast<pid_t>(std::stol(name));
+    if (pid == except) continue;
+    const auto files = mapped_shm_files(pid);
     all.insert(files.begin(), files.end());
   }
   return all;
 }
 
-std::set<std::string> remove_unused_shm_files(const std::set<std::string>& candidates) {
+std::set<std::string> remove_unused_shm_files(const std::set<std::string>& candidates,
+                                              pid_t except) {
   std::set<std::string> removed;
   if (candidates.empty()) return removed;
-  const auto in_use = shm_files_in_use();
-  for (const auto& f : candidates) {
+  const auto in_use = shm_files_in_use(except);
+  auto remove = [&](const std::string& f) {
     std::error_code ec;
-    if (in_use.count(f) != 0 || !fs::exists(f, ec)) continue;
-    if (fs::remove(f, ec)) removed.insert(f);
+    if (in_use.count(f) == 0 && fs::remove(f, ec)) removed.insert(f);
+  };
+  for (const auto& f : candidates) {
+    if (in_use.count(f) != 0) continue;
+    remove(f);
+    // Fast DDS' companions of a segment or port file, opened but never mapped: the "_el"
+    // lock file and, for a port, its named semaphore. Garbage once their file is unused.
+    remove(f + "_el");
+    const std::string name = fs::path(f).filename().string();
+    remove((fs::path(f).parent_path() / ("sem." + name + "_mutex")).string());
   }
   return removed;
 }

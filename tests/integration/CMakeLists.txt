@@ -7,3 +7,8 @@ target_compile_definitions(camera_integration_test PRIVATE
   OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
 # The binaries under test must be built first.
 add_dependencies(camera_integration_test argus-camera argus-image-probe)
+
+argus_add_gtest(NAME launch_integration_test
+  SOURCES launch_test.cpp manifest_test.cpp
+  LIBS argus_test_support LABELS integration)
+add_dependencies(launch_integration_test argus argus-camera argus-image-probe)

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -13,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/launch/child_process.hpp"
 #include "tests/support/domain.hpp"
 
 namespace argus::test {
@@ -32,33 +32,18 @@ Process::Process(const std::string& binary, const std::vector<std::string>& args
   const std::string base = (fs::temp_directory_path() / unique_name("argus_proc")).string();
   out_path_ = base + ".out";
   err_path_ = base + ".err";
-  std::vector<std::string> argv_s{binary};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  pid_ = ::fork();
-  if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid_ == 0) {
-    // Child: only async-signal-safe calls until exec.
-    const int out = ::open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out < 0 || err < 0) _exit(127);
-    ::dup2(out, STDOUT_FILENO);
-    ::dup2(err, STDERR_FILENO);
-    ::close(out);
-    ::close(err);
-    const int null_in = ::open("/dev/null", O_RDONLY);
-    if (null_in >= 0) ::dup2(null_in, STDIN_FILENO);
-    // The test runner may block signals; the child starts with a clean mask.
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-    ::execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
+  const int out = ::open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (out < 0 || err < 0) throw std::runtime_error("cannot create output files " + base);
+  launch::SpawnSpec spec;
+  spec.binary = binary;
+  spec.args = args;
+  spec.env = env;
+  spec.stdout_fd = out;
+  spec.stderr_fd = err;
+  pid_ = launch::spawn(spec);
+  ::close(out);
+  ::close(err);
 }
 
 Process::~Process() {
@@ -72,18 +57,8 @@ Process::~Process() {
 }
 
 std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
-  if (exit_code_) return exit_code_;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    int status = 0;
-    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return exit_code_;
-    }
-    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  if (!exit_code_) exit_code_ = launch::wait_for_exit(pid_, timeout);
+  return exit_code_;
 }
 
 bool Process::running() { return !wait(std::chrono::milliseconds(0)).has_value(); }
@@ -96,20 +71,6 @@ std::string Process::out() const { return read_file(out_path_); }
 std::string Process::err() const { return read_file(err_path_); }
 
 std::string binary_path(const std::string& name) { return std::string(ARGUS_BIN_DIR) + "/" + name; }
-
-std::set<std::string> mapped_shm_files(pid_t pid) {
-  std::set<std::string> files;
-  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto pos = line.find("/dev/shm/");
-    if (pos == std::string::npos) continue;
-    std::string path = line.substr(pos);
-    if (const auto del = path.find(" (deleted)"); del != std::string::npos) path.resize(del);
-    files.insert(path);
-  }
-  return files;
-}
 
 bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -13,7 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "common/launch/shm_files.hpp"
+
 namespace argus::test {
+
+using launch::mapped_shm_files;
 
 class Process {
  public:
@@ -42,9 +46,6 @@ class Process {
 
 /// Path of an argus binary in the build tree ("argus-camera").
 [[nodiscard]] std::string binary_path(const std::string& name);
-
-/// The /dev/shm files a running process has mapped (its DDS segments, pools, semaphores).
-[[nodiscard]] std::set<std::string> mapped_shm_files(pid_t pid);
 
 /// Polls `condition` every 20 ms until it holds or `timeout` passes.
 bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout);
