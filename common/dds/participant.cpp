@@ -9,6 +9,7 @@
 #include <typeinfo>
 
 #include "common/core/error.hpp"
+#include "common/core/install_paths.hpp"
 #include "common/core/log.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/reader.hpp"
@@ -23,12 +24,6 @@ constexpr uint32_t kMaxDomainId = 232;  // Fast DDS: "Calculated port number is 
 
 std::mutex g_profiles_mutex;
 std::string g_loaded_profiles;  // guarded by g_profiles_mutex: the XML file loaded, if any
-
-fs::path executable_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path{} : exe.parent_path();
-}
 
 void load_profiles_once(const std::string& file) {
   std::lock_guard<std::mutex> lock(g_profiles_mutex);
@@ -77,9 +72,7 @@ std::string resolve_profiles_file(const std::string& configured) {
   if (const char* env = std::getenv("ARGUS_DDS_PROFILES"); env != nullptr && *env != '\0') {
     return env;
   }
-  return (executable_dir() / ".." / "share" / "argus" / "profiles" / "argus_default.xml")
-      .lexically_normal()
-      .string();
+  return (fs::path(paths::share_dir()) / "profiles" / "argus_default.xml").string();
 }
 
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {

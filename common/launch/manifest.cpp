@@ -7,6 +7,7 @@
 
 #include "common/config/loader.hpp"
 #include "common/core/error.hpp"
+#include "common/core/install_paths.hpp"
 #include "common/core/time.hpp"
 #include "common/dds/participant.hpp"
 #include "launch.pb.h"
@@ -15,17 +16,11 @@ namespace argus::launch {
 namespace fs = std::filesystem;
 using config::LaunchManifest;
 
-std::string binary_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : exe.parent_path().string();
-}
-
 namespace {
 
 std::string resolve_binary(const std::string& binary) {
   if (binary.find('/') != std::string::npos) return fs::absolute(binary).lexically_normal().string();
-  return (fs::path(binary_dir()) / binary).string();
+  return (fs::path(paths::binary_dir()) / binary).string();
 }
 
 bool is_executable(const std::string& path) { return ::access(path.c_str(), X_OK) == 0; }

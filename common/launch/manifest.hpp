@@ -45,9 +45,6 @@ struct LaunchOverrides {
   std::vector<std::string> sets;      ///< --set field=value on the manifest
 };
 
-/// Where argus binaries live: the folder of the running executable.
-[[nodiscard]] std::string binary_dir();
-
 /// Loads and checks `manifest_path`. Throws argus::Error(kUsage).
 [[nodiscard]] LaunchPlan load_plan(const std::string& manifest_path,
                                    const LaunchOverrides& overrides);

@@ -13,4 +13,7 @@ using Command = std::function<int()>;
 /// argus launch MANIFEST [--domain N] [--record FILE] [--run-root DIR] [--set F=V]
 Command add_launch(CLI::App& app);
 
+/// argus topic list | echo TOPIC | hz TOPIC
+Command add_topic(CLI::App& app);
+
 }  // namespace argus::cli

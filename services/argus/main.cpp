@@ -1,6 +1,7 @@
 // argus: the command-line front of the system.
 //
 //   argus launch deploy/demo/launch.pbtxt     run a scenario (multi-process)
+//   argus topic list | echo T | hz T          look at a running system
 //   argus --help                              every subcommand
 
 #include <iostream>
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, argus::cli::Command>> commands;
   auto* launch = app.add_subcommand("launch", "Run the processes of a scenario manifest");
   commands.emplace_back(launch, argus::cli::add_launch(*launch));
+  auto* topic = app.add_subcommand("topic", "Look at a running system: list, echo, hz");
+  commands.emplace_back(topic, argus::cli::add_topic(*topic));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

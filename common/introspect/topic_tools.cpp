@@ -1,0 +1,157 @@
+#include "common/introspect/topic_tools.hpp"
+
+#include <iomanip>
+#include <thread>
+#include <memory>
+#include <sstream>
+
+#include "common/core/error.hpp"
+#include "common/core/install_paths.hpp"
+#include "common/core/log.hpp"
+#include "common/core/time.hpp"
+#include "common/dds/discovery.hpp"
+#include "common/dds/qos_profiles.hpp"
+#include "common/dds/raw_type.hpp"
+#include "common/introspect/rate_meter.hpp"
+
+namespace argus::introspect {
+using namespace std::chrono_literals;
+
+namespace {
+
+// A participant that listens to discovery, for one tool run.
+struct Observer {
+  explicit Observer(uint32_t domain, const std::string& name)
+      : participant([&] {
+          dds::ParticipantOptions o;
+          o.domain_id = domain;
+          o.name = name;
+          o.listener = &monitor;
+          return o;
+        }()) {}
+  dds::DiscoveryMonitor monitor;  // declared first: outlives the participant
+  dds::Participant participant;
+};
+
+std::string join(const std::set<std::string>& s) {
+  std::string out;
+  for (const auto& x : s) out += (out.empty() ? "" : ", ") + x;
+  return out.empty() ? "-" : out;
+}
+
+std::chrono::milliseconds ms(double s) {
+  return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0));
+}
+
+std::string wait_for_type(Observer& obs, const std::string& topic, double wait_s) {
+  const auto type = obs.monitor.wait_for_writer(topic, ms(wait_s));
+  if (!type) {
+    throw runtime_error("no writer of '" + topic + "' appeared on domain " +
+                        std::to_string(obs.participant.domain_id()) + " within " +
+                        std::to_string(static_cast<int>(wait_s)) +
+                        " s (see `argus topic list`)");
+  }
+  return *type;
+}
+
+}  // namespace
+
+int list_topics(const ListOptions& o, std::ostream& out) {
+  Observer obs(o.domain, "argus-topic-list");
+  std::this_thread::sleep_for(ms(o.wait_s));
+  auto topics = obs.monitor.topics();
+  // The tool's own endpoints are not part of the system looked at.
+  if (o.json) {
+    nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+    for (const auto& t : topics) {
+      arr.push_back({{"topic", t.name},
+                     {"type", t.type_name},
+                     {"writers", t.writers},
+                     {"readers", t.readers},
+                     {"publishers", t.writer_participants},
+                     {"subscribers", t.reader_participants}});
+    }
+    out << arr.dump(2) << "\n";
+    return 0;
+  }
+  if (topics.empty()) {
+    out << "no topics on domain " << o.domain << " (listened " << o.wait_s << " s)\n";
+    return 0;
+  }
+  size_t wt = 5, wy = 4;
+  for (const auto& t : topics) {
+    wt = std::max(wt, t.name.size());
+    wy = std::max(wy, t.type_name.size());
+  }
+  out << std::left << std::setw(static_cast<int>(wt + 2)) << "topic" << std::setw(static_cast<int>(wy + 2))
+      << "type" << "writers (publishers) / readers (subscribers)\n";
+  for (const auto& t : topics) {
+    out << std::setw(static_cast<int>(wt + 2)) << t.name << std::setw(static_cast<int>(wy + 2))
+        << t.type_name << t.writers << " (" << join(t.writer_participants) << ") / " << t.readers
+        << " (" << join(t.reader_participants) << ")\n";
+  }
+  return 0;
+}
+
+int echo_topic(const EchoOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
+  idl::TypeRegistry registry;
+  registry.load_folder(paths::idl_dir());
+  Observer obs(o.domain, "argus-topic-echo");
+  const std::string type_name = wait_for_type(obs, o.topic, o.wait_s);
+  const idl::TypePtr type = registry.find(type_name);
+  if (!type) {
+    throw runtime_error("type " + type_name + " of '" + o.topic + "' is not described by the IDL in " +
+                        paths::idl_dir() + " (set ARGUS_IDL_DIR)");
+  }
+  dds::RawReader reader(obs.participant, o.topic, type_name, qos::kMonitor, dds::ReaderOptions{256});
+  dds::RawSample sample;
+  uint64_t printed = 0, undecodable = 0;
+  while (!shutdown.requested() && (o.count == 0 || printed < o.count)) {
+    if (!reader.take(sample, nullptr, 100ms)) continue;
+    try {
+      out << idl::cdr_to_json(*type, sample.bytes, o.json).dump() << "\n" << std::flush;
+      ++printed;
+    } catch (const Error& e) {
+      ++undecodable;
+      ARGUS_WARN("a sample of " << sample.bytes.size() << " bytes does not decode as " << type_name
+                                << ": " << e.what());
+    }
+  }
+  if (undecodable > 0) ARGUS_WARN(undecodable << " samples did not decode");
+  return 0;
+}
+
+int hz_topic(const HzOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
+  Observer obs(o.domain, "argus-topic-hz");
+  const std::string type_name = wait_for_type(obs, o.topic, o.wait_s);
+  dds::RawReader reader(obs.participant, o.topic, type_name, qos::kMonitor, dds::ReaderOptions{1024});
+  RateMeter meter(o.window);
+  dds::RawSample sample;
+  dds::SampleMeta meta;
+  auto next_print = std::chrono::steady_clock::now() + ms(o.print_period_s);
+  out << "'" << o.topic << "' (" << type_name << ")\n";
+  auto print = [&] {
+    const RateStats s = meter.stats();
+    std::ostringstream line;
+    line.setf(std::ios::fixed);
+    line.precision(3);
+    line << "rate " << s.rate_hz << " Hz  interval min " << s.min_interval_s * 1e3 << " ms, max "
+         << s.max_interval_s * 1e3 << " ms, std " << s.stddev_interval_s * 1e3 << " ms  ";
+    line.precision(2);
+    line << s.bytes_per_s / 1e6 << " MB/s  (window " << s.samples << ", total " << meter.total();
+    if (reader.lost() > 0) line << ", lost " << reader.lost();
+    line << ")";
+    out << line.str() << "\n" << std::flush;
+  };
+  while (!shutdown.requested() && (o.count == 0 || meter.total() < o.count)) {
+    if (reader.take(sample, &meta, 20ms)) meter.add(meta.taken_monotonic_ns, sample.bytes.size());
+    if (std::chrono::steady_clock::now() >= next_print) {
+      next_print += ms(o.print_period_s);
+      print();
+    }
+  }
+  print();
+  return 0;
+}
+
+}  // namespace argus::introspect
