@@ -6,7 +6,7 @@
 #   deploy/run.sh build   set up and build only
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo),
-# ARGUS_SANITIZE (e.g. address,undefined), ARGUS_DOMAIN (demo domain, default 42).
+# ARGUS_SANITIZE (e.g. address,undefined), ARGUS_DOMAIN (demo domain; the manifest says 42).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
@@ -47,15 +47,10 @@ case "$cmd" in
     ;;
   demo)
     setup_and_build
-    export ARGUS_DOMAIN="${ARGUS_DOMAIN:-42}"
-    bin="$build/bin"
-    echo "demo: argus-camera (synthetic moving texture, 30 Hz, 150 frames) -> argus-image-probe, DDS domain $ARGUS_DOMAIN"
-    "$bin/argus-image-probe" --config "$here/demo/probe.pbtxt" &
-    probe=$!
-    trap 'kill -TERM $probe 2>/dev/null || true' INT TERM EXIT
-    "$bin/argus-camera" --config "$here/demo/camera_synthetic.pbtxt"
-    wait $probe
-    trap - INT TERM EXIT
+    # The demo scenario (deploy/demo/launch.pbtxt): argus-camera publishes the synthetic scene,
+    # argus-image-probe prints what it receives; logs go to $build/runs/demo-<time>/.
+    exec "$build/bin/argus" launch "$here/demo/launch.pbtxt" --run-root "$build/runs" \
+      ${ARGUS_DOMAIN:+--domain "$ARGUS_DOMAIN"}
     ;;
   *)
     usage
