@@ -39,29 +39,24 @@ void DiscoveryMonitor::on_participant_discovery(eprosima::fastdds::dds::DomainPa
 
 void DiscoveryMonitor::on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                               rtps::WriterDiscoveryInfo&& info) {
-  const std::string guid = to_text(info.info.guid());
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-      endpoints_.erase(guid);
-    } else {
-      endpoints_[guid] = {info.info.topicName().to_string(), info.info.typeName().to_string(),
-                          to_text(info.info.guid().guidPrefix), true};
-    }
-  }
-  changed_.notify_all();
+  update(info.info, /*writer=*/true, info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
 }
 
 void DiscoveryMonitor::on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                                rtps::ReaderDiscoveryInfo&& info) {
-  const std::string guid = to_text(info.info.guid());
+  update(info.info, /*writer=*/false, info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
+}
+
+template <typename ProxyData>
+void DiscoveryMonitor::update(const ProxyData& data, bool writer, bool removed) {
+  const std::string guid = to_text(data.guid());
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
+    if (removed) {
       endpoints_.erase(guid);
     } else {
-      endpoints_[guid] = {info.info.topicName().to_string(), info.info.typeName().to_string(),
-                          to_text(info.info.guid().guidPrefix), false};
+      endpoints_[guid] = {data.topicName().to_string(), data.typeName().to_string(),
+                          to_text(data.guid().guidPrefix), writer};
     }
   }
   changed_.notify_all();

@@ -54,6 +54,9 @@ class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListene
     bool writer = false;
   };
   [[nodiscard]] std::string participant_name_locked(const std::string& prefix) const;
+  /// Records (or forgets) a remote writer or reader from its proxy data.
+  template <typename ProxyData>
+  void update(const ProxyData& data, bool writer, bool removed);
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;

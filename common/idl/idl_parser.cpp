@@ -212,11 +212,7 @@ class Parser {
         ++pos_;
         name += "::" + ident();
       }
-      for (size_t n = scope_.size() + 1; n-- > 0;) {
-        std::string prefix;
-        for (size_t k = 0; k < n; ++k) prefix += scope_[k] + "::";
-        if (auto it = reg_.constants_.find(prefix + name); it != reg_.constants_.end()) return it->second;
-      }
+      if (const auto* v = lookup(reg_.constants_, name)) return *v;
       fail("unknown constant '" + name + "'");
     }
     fail("expected a number, found '" + t.text + "'");
@@ -278,12 +274,19 @@ class Parser {
       ++pos_;
       w += "::" + ident();
     }
+    if (const auto* t = lookup(reg_.types_, w)) return *t;
+    fail("unknown type '" + w + "'");
+  }
+
+  // IDL name resolution: the name in the current scope, then in each enclosing one.
+  template <typename Map>
+  const typename Map::mapped_type* lookup(const Map& map, const std::string& name) const {
     for (size_t n = scope_.size() + 1; n-- > 0;) {
       std::string prefix;
       for (size_t k = 0; k < n; ++k) prefix += scope_[k] + "::";
-      if (auto t = reg_.find(prefix + w)) return t;
+      if (auto it = map.find(prefix + name); it != map.end()) return &it->second;
     }
-    fail("unknown type '" + w + "'");
+    return nullptr;
   }
 
   void add(const std::shared_ptr<Type>& t) {

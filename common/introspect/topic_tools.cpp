@@ -1,7 +1,6 @@
 #include "common/introspect/topic_tools.hpp"
 
 #include <iomanip>
-#include <thread>
 #include <memory>
 #include <sstream>
 
@@ -56,11 +55,12 @@ std::string wait_for_type(Observer& obs, const std::string& topic, double wait_s
 
 }  // namespace
 
-int list_topics(const ListOptions& o, std::ostream& out) {
+int list_topics(const ListOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
   Observer obs(o.domain, "argus-topic-list");
-  std::this_thread::sleep_for(ms(o.wait_s));
+  // Discovery of the tool's own (local) endpoints is not reported: what it lists is the
+  // system looked at.
+  if (shutdown.wait_for(ms(o.wait_s))) return 0;
   auto topics = obs.monitor.topics();
-  // The tool's own endpoints are not part of the system looked at.
   if (o.json) {
     nlohmann::ordered_json arr = nlohmann::ordered_json::array();
     for (const auto& t : topics) {

@@ -18,7 +18,7 @@ struct ListOptions {
   bool json = false;
 };
 /// Prints the topics with their types, writers and readers. Returns the exit code.
-int list_topics(const ListOptions& options, std::ostream& out);
+int list_topics(const ListOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
 
 struct EchoOptions {
   uint32_t domain = 0;

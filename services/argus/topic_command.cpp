@@ -38,11 +38,11 @@ Command add_topic(CLI::App& app) {
   hz->add_option("--wait", o->hz.wait_s, "Seconds to wait for a writer")->capture_default_str();
   return [o, list, echo, hz]() -> int {
     const uint32_t domain = dds::resolve_domain(o->domain, 0);
+    app::ShutdownSignal shutdown;  // before any DDS thread: Ctrl-C stops cleanly
     if (list->parsed()) {
       o->list.domain = domain;
-      return introspect::list_topics(o->list, std::cout);
+      return introspect::list_topics(o->list, shutdown, std::cout);
     }
-    app::ShutdownSignal shutdown;
     if (echo->parsed()) {
       o->echo.domain = domain;
       if (o->full) o->echo.json.max_bytes_inline = 0;
