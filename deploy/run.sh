@@ -42,6 +42,10 @@ case "$cmd" in
       export ASAN_OPTIONS="${ASAN_OPTIONS:-new_delete_type_mismatch=0}"
       export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
     fi
+    # The official MCAP reader for the recording tests (versions pinned in package-lock.json).
+    if [ ! -d "$root/tests/mcap_check/node_modules/@mcap/core" ]; then
+      (cd "$root/tests/mcap_check" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
     cd "$build"
     ctest --output-on-failure -j 2 --timeout 300
     ;;

@@ -14,12 +14,18 @@ PACKAGES=(
   # configuration (protobuf text format) and command line
   libprotobuf-dev protobuf-compiler libcli11-dev nlohmann-json3-dev
   # recordings: chunk compression
-  libzstd-dev liblz4-dev
+  libzstd-dev liblz4-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real test data: vtest.avi, tree.avi, rubberwhale1/2.png
   opencv-doc
 )
+
+# Node.js runs the official MCAP reader (@mcap/core) in the recording tests. The machine image
+# may bring its own Node.js (with npm); Debian's packages are the fallback.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

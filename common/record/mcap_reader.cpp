@@ -1,0 +1,234 @@
+#include "common/record/mcap_reader.hpp"
+
+#include <lz4frame.h>
+#include <zstd.h>
+
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+#include "common/core/error.hpp"
+#include "common/record/mcap_format.hpp"
+#include "common/record/mcap_writer.hpp"
+
+namespace argus::record {
+namespace {
+
+std::string at(uint64_t offset) { return "at byte " + std::to_string(offset); }
+
+std::vector<uint8_t> decompress(const std::string& compression, std::span<const uint8_t> in,
+                                uint64_t size) {
+  std::vector<uint8_t> out(static_cast<size_t>(size));
+  if (compression == "zstd") {
+    const size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
+    if (ZSTD_isError(n) != 0 || n != out.size()) {
+      throw runtime_error(std::string("zstd: ") + (ZSTD_isError(n) != 0 ? ZSTD_getErrorName(n) : "size mismatch"));
+    }
+  } else if (compression == "lz4") {
+    LZ4F_dctx* ctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)) != 0) {
+      throw runtime_error("lz4: cannot create a context");
+    }
+    std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> guard(ctx, LZ4F_freeDecompressionContext);
+    size_t dst = out.size(), src = in.size();
+    const size_t r = LZ4F_decompress(ctx, out.data(), &dst, in.data(), &src, nullptr);
+    if (LZ4F_isError(r) != 0 || dst != out.size()) {
+      throw runtime_error(std::string("lz4: ") + (LZ4F_isError(r) != 0 ? LZ4F_getErrorName(r) : "size mismatch"));
+    }
+  } else if (compression.empty()) {
+    if (in.size() != size) throw runtime_error("uncompressed chunk size mismatch");
+    std::memcpy(out.data(), in.data(), in.size());
+  } else {
+    throw runtime_error("unsupported chunk compression '" + compression + "'");
+  }
+  return out;
+}
+
+SchemaRecord parse_schema(Cursor& c) {
+  SchemaRecord s;
+  s.id = c.u16();
+  s.name = c.str();
+  s.encoding = c.str();
+  const auto d = c.bytes32();
+  s.data.assign(d.begin(), d.end());
+  return s;
+}
+
+ChannelRecord parse_channel(Cursor& c) {
+  ChannelRecord ch;
+  ch.id = c.u16();
+  ch.schema_id = c.u16();
+  ch.topic = c.str();
+  ch.message_encoding = c.str();
+  ch.metadata = c.string_map();
+  return ch;
+}
+
+MessageView parse_message(Cursor& c) {
+  MessageView m;
+  m.channel_id = c.u16();
+  m.sequence = c.u32();
+  m.log_time_ns = c.u64();
+  m.publish_time_ns = c.u64();
+  m.data = c.take(c.left());
+  return m;
+}
+
+// Records of a chunk's (decompressed) body; throws on malformed content.
+uint64_t visit_chunk_records(std::span<const uint8_t> body, const ScanVisitor& v) {
+  Cursor c(body);
+  uint64_t messages = 0;
+  while (c.left() > 0) {
+    const auto op = static_cast<Opcode>(c.u8());
+    Cursor rec(c.take(c.u64()));
+    switch (op) {
+      case Opcode::kSchema: if (v.on_schema) v.on_schema(parse_schema(rec)); break;
+      case Opcode::kChannel: if (v.on_channel) v.on_channel(parse_channel(rec)); break;
+      case Opcode::kMessage: {
+        const MessageView m = parse_message(rec);
+        if (v.on_message) v.on_message(m);
+        ++messages;
+        break;
+      }
+      default:
+        throw runtime_error("record 0x" + std::to_string(static_cast<int>(op)) + " not allowed in a chunk");
+    }
+  }
+  return messages;
+}
+
+}  // namespace
+
+ScanReport scan_mcap(const std::string& path, const ScanVisitor& v) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw usage_error("recording '" + path + "' cannot be opened");
+  std::vector<uint8_t> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ScanReport r;
+  r.file_size = file.size();
+  if (file.size() < 8 || std::memcmp(file.data(), kMagic, 8) != 0) {
+    throw usage_error("'" + path + "' is not an MCAP file (no MCAP magic at its start)");
+  }
+  const std::span<const uint8_t> all(file);
+  uint64_t pos = 8;
+  bool data_end = false;
+  uint64_t summary_start_seen = 0;
+  while (pos < file.size()) {
+    if (file.size() - pos < 9) {
+      r.problems.push_back(std::to_string(file.size() - pos) + " stray bytes " + at(pos) + " (torn record)");
+      break;
+    }
+    const auto op = static_cast<Opcode>(file[pos]);
+    uint64_t len = 0;
+    for (int i = 0; i < 8; ++i) len |= static_cast<uint64_t>(file[pos + 1 + static_cast<uint64_t>(i)]) << (8 * i);
+    if (len > file.size() - pos - 9) {
+      r.problems.push_back("record 0x" + std::to_string(static_cast<int>(op)) + " " + at(pos) + " claims " +
+                           std::to_string(len) + " bytes, only " + std::to_string(file.size() - pos - 9) +
+                           " left (torn end: the writer did not finish)");
+      break;
+    }
+    Cursor rec(all.subspan(pos + 9, len));
+    const uint64_t record_start = pos;
+    pos += 9 + len;
+    try {
+      switch (op) {
+        case Opcode::kHeader:
+          r.profile = rec.str();
+          r.library = rec.str();
+          r.header_ok = true;
+          break;
+        case Opcode::kSchema: if (!data_end && v.on_schema) v.on_schema(parse_schema(rec)); break;
+        case Opcode::kChannel: if (!data_end && v.on_channel) v.on_channel(parse_channel(rec)); break;
+        case Opcode::kMessage: {
+          const MessageView m = parse_message(rec);
+          if (v.on_message) v.on_message(m);
+          ++r.messages;
+          break;
+        }
+        case Opcode::kChunk: {
+          ChunkInfo ci;
+          ci.offset = record_start;
+          ci.start_time_ns = rec.u64();
+          ci.end_time_ns = rec.u64();
+          ci.uncompressed_size = rec.u64();
+          const uint32_t crc = rec.u32();
+          ci.compression = rec.str();
+          const auto body = rec.take(rec.u64());
+          ci.compressed_size = body.size();
+          if (ci.uncompressed_size > (uint64_t{1} << 34)) throw runtime_error("implausible chunk size");
+          const auto raw = decompress(ci.compression, body, ci.uncompressed_size);
+          if (crc != 0 && crc32(raw) != crc) throw runtime_error("chunk CRC mismatch");
+          // Validate the whole chunk before handing any message over.
+          (void)visit_chunk_records(raw, {});
+          ci.messages = visit_chunk_records(raw, v);
+          r.messages += ci.messages;
+          r.chunks.push_back(ci);
+          break;
+        }
+        case Opcode::kMetadata: {
+          const std::string name = rec.str();
+          r.metadata[name] = rec.string_map();
+          break;
+        }
+        case Opcode::kDataEnd:
+          data_end = true;
+          summary_start_seen = pos;
+          break;
+        case Opcode::kFooter: {
+          const uint64_t summary_start = rec.u64();
+          (void)rec.u64();
+          const uint32_t crc = rec.u32();
+          const bool magic = file.size() - pos == 8 && std::memcmp(file.data() + pos, kMagic, 8) == 0;
+          r.complete = data_end && magic;
+          if (summary_start > 0 && summary_start <= record_start) {
+            const auto covered = all.subspan(summary_start, record_start + 9 + 16 - summary_start);
+            r.summary_crc_ok = crc == 0 || crc32(covered) == crc;
+          }
+          if (!magic) r.problems.push_back("no trailing magic after the footer");
+          pos = file.size();
+          break;
+        }
+        default:
+          break;  // summary records, indexes: checked through the footer CRC
+      }
+    } catch (const Error& e) {
+      if (op == Opcode::kChunk) {
+        ++r.bad_chunks;
+        r.problems.push_back("chunk " + at(record_start) + " skipped: " + e.what());
+      } else {
+        r.problems.push_back("record 0x" + std::to_string(static_cast<int>(op)) + " " + at(record_start) +
+                             " skipped: " + e.what());
+      }
+    }
+    r.end_offset = pos;
+  }
+  (void)summary_start_seen;
+  if (!r.complete && r.problems.empty()) r.problems.push_back("the file ends without a footer");
+  return r;
+}
+
+ScanReport recover_mcap(const std::string& in_path, const std::string& out_path) {
+  WriterOptions wo;
+  wo.library = "argus (recovered)";
+  McapWriter out(out_path, wo);
+  std::map<uint16_t, uint16_t> schema_map, channel_map;
+  ScanVisitor v;
+  v.on_schema = [&](const SchemaRecord& s) {
+    if (schema_map.count(s.id) == 0) schema_map[s.id] = out.add_schema(s.name, s.encoding, s.data);
+  };
+  v.on_channel = [&](const ChannelRecord& c) {
+    if (channel_map.count(c.id) != 0) return;
+    const auto sid = schema_map.count(c.schema_id) != 0 ? schema_map[c.schema_id] : uint16_t{0};
+    channel_map[c.id] = out.add_channel(sid, c.topic, c.message_encoding, c.metadata);
+  };
+  v.on_message = [&](const MessageView& m) {
+    const auto it = channel_map.find(m.channel_id);
+    if (it == channel_map.end()) return;  // its channel record was lost
+    out.write(it->second, m.sequence, m.log_time_ns, m.publish_time_ns, m.data);
+  };
+  ScanReport r = scan_mcap(in_path, v);
+  for (const auto& [name, values] : r.metadata) out.add_metadata(name, values);
+  out.close();
+  return r;
+}
+
+}  // namespace argus::record

@@ -1,0 +1,73 @@
+#pragma once
+// Reads MCAP files record by record, tolerant of damage: a torn end, a chunk whose CRC or
+// decompression fails, a record that runs past the file. It never crashes on bad bytes; it
+// hands over what is intact and says what it skipped. No DDS in here.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace argus::record {
+
+struct SchemaRecord {
+  uint16_t id = 0;
+  std::string name, encoding;
+  std::vector<uint8_t> data;
+};
+
+struct ChannelRecord {
+  uint16_t id = 0;
+  uint16_t schema_id = 0;
+  std::string topic, message_encoding;
+  std::map<std::string, std::string> metadata;
+};
+
+struct MessageView {
+  uint16_t channel_id = 0;
+  uint32_t sequence = 0;
+  uint64_t log_time_ns = 0;
+  uint64_t publish_time_ns = 0;
+  std::span<const uint8_t> data;  ///< valid during the callback only
+};
+
+struct ChunkInfo {
+  uint64_t offset = 0;            ///< file offset of the chunk record
+  uint64_t start_time_ns = 0, end_time_ns = 0;
+  std::string compression;
+  uint64_t compressed_size = 0, uncompressed_size = 0;
+  uint64_t messages = 0;
+};
+
+struct ScanReport {
+  bool header_ok = false;
+  bool complete = false;          ///< data end, summary, footer and trailing magic present
+  bool summary_crc_ok = false;    ///< footer CRC matches (when complete and CRCs were written)
+  std::string library, profile;
+  uint64_t messages = 0;
+  std::vector<ChunkInfo> chunks;  ///< chunks read intact, in file order
+  uint64_t bad_chunks = 0;        ///< chunks skipped (CRC, decompression, malformed content)
+  uint64_t end_offset = 0;        ///< where the readable records end
+  uint64_t file_size = 0;
+  std::map<std::string, std::map<std::string, std::string>> metadata;  ///< by record name
+  std::vector<std::string> problems;  ///< what was skipped and why, with offsets
+};
+
+struct ScanVisitor {
+  std::function<void(const SchemaRecord&)> on_schema;
+  std::function<void(const ChannelRecord&)> on_channel;
+  std::function<void(const MessageView&)> on_message;
+};
+
+/// Reads `path` front to back (data section only; the summary is checked, not needed).
+/// Throws argus::Error only when the file cannot be opened or is not MCAP at all.
+ScanReport scan_mcap(const std::string& path, const ScanVisitor& visitor);
+
+/// Rebuilds a valid, indexed MCAP at `out_path` from everything intact in `in_path` (a file
+/// whose writer was killed, a truncated or damaged one). Returns the report of the scan.
+ScanReport recover_mcap(const std::string& in_path, const std::string& out_path);
+
+}  // namespace argus::record
