@@ -39,16 +39,18 @@ void DiscoveryMonitor::on_participant_discovery(eprosima::fastdds::dds::DomainPa
 
 void DiscoveryMonitor::on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                               rtps::WriterDiscoveryInfo&& info) {
-  update(info.info, /*writer=*/true, info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
+  update(info.info, /*writer=*/true, info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER,
+         info.info.m_qos.m_durability.kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS);
 }
 
 void DiscoveryMonitor::on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                                rtps::ReaderDiscoveryInfo&& info) {
-  update(info.info, /*writer=*/false, info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
+  update(info.info, /*writer=*/false, info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER, false);
 }
 
 template <typename ProxyData>
-void DiscoveryMonitor::update(const ProxyData& data, bool writer, bool removed) {
+void DiscoveryMonitor::update(const ProxyData& data, bool writer, bool removed,
+                              bool keeps_history) {
   const std::string guid = to_text(data.guid());
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -56,7 +58,7 @@ void DiscoveryMonitor::update(const ProxyData& data, bool writer, bool removed) 
       endpoints_.erase(guid);
     } else {
       endpoints_[guid] = {data.topicName().to_string(), data.typeName().to_string(),
-                          to_text(data.guid().guidPrefix), writer};
+                          to_text(data.guid().guidPrefix), writer, keeps_history};
     }
   }
   changed_.notify_all();
@@ -76,6 +78,7 @@ std::vector<TopicInfo> DiscoveryMonitor::topics() const {
     if (t.type_name.empty() || e.writer) t.type_name = e.type_name;
     const std::string who = participant_name_locked(e.participant);
     if (e.writer) {
+      t.writers_keep_history = (t.writers == 0 || t.writers_keep_history) && e.keeps_history;
       ++t.writers;
       t.writer_participants.insert(who);
     } else {

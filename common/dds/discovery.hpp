@@ -27,6 +27,10 @@ struct TopicInfo {
   std::set<std::string> reader_participants;
   int writers = 0;
   int readers = 0;
+  /// Every writer keeps history for late joiners (durability TRANSIENT_LOCAL or stronger): a
+  /// reader may ask for it. False when any writer is VOLATILE (a TRANSIENT_LOCAL reader
+  /// would not match it).
+  bool writers_keep_history = false;
 };
 
 class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
@@ -52,11 +56,12 @@ class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListene
     std::string type_name;
     std::string participant;  // guid prefix as text until the participant's name is known
     bool writer = false;
+    bool keeps_history = false;  // writers: durability above VOLATILE
   };
   [[nodiscard]] std::string participant_name_locked(const std::string& prefix) const;
   /// Records (or forgets) a remote writer or reader from its proxy data.
   template <typename ProxyData>
-  void update(const ProxyData& data, bool writer, bool removed);
+  void update(const ProxyData& data, bool writer, bool removed, bool keeps_history);
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;

@@ -13,6 +13,9 @@ inline constexpr const char* kStateStream = "state_stream";
 inline constexpr const char* kStatus = "status";
 /// Recorder, replay, lockstep: reliable keep-all.
 inline constexpr const char* kLossless = "lossless";
+/// Lossless reader that also asks writers for the history they keep (recorder, for topics
+/// whose writers are all TRANSIENT_LOCAL: the frames sent before it matched).
+inline constexpr const char* kLosslessHistory = "lossless_history";
 /// Readers that only look (launcher readiness, `argus topic hz`): best effort, so they match
 /// every writer and never slow one down.
 inline constexpr const char* kMonitor = "monitor";

@@ -1,0 +1,223 @@
+#include "services/recorder/node.hpp"
+
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "common/core/error.hpp"
+#include "common/core/install_paths.hpp"
+#include "common/core/log.hpp"
+#include "common/core/time.hpp"
+#include "common/dds/qos_profiles.hpp"
+#include "services/recorder/core/publish_time.hpp"
+
+namespace argus::recorder {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+std::string part_path(const std::string& output, int index, bool splitting) {
+  if (!splitting) return output;
+  const fs::path p(output);
+  std::ostringstream name;
+  name << p.stem().string() << "_" << std::setw(3) << std::setfill('0') << index << p.extension().string();
+  return (p.parent_path() / name.str()).string();
+}
+
+std::string format_summary(const RecordSummary& s) {
+  uint64_t stored = 0, lost = 0;
+  for (const auto& t : s.topics) {
+    stored += t.stored;
+    lost += t.lost;
+  }
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << "argus-record: " << stored << " messages from " << s.topics.size() << " topics in "
+      << s.elapsed_s << " s, " << static_cast<double>(s.bytes_written) / 1e6 << " MB in "
+      << s.files.size() << (s.files.size() == 1 ? " file" : " files") << ", " << lost << " lost\n";
+  size_t w = 5;
+  for (const auto& t : s.topics) w = std::max(w, t.topic.size());
+  out << "  " << std::left << std::setw(static_cast<int>(w + 2)) << "topic" << std::setw(28) << "type"
+      << std::right << std::setw(10) << "stored" << std::setw(8) << "lost" << "\n";
+  for (const auto& t : s.topics) {
+    out << "  " << std::left << std::setw(static_cast<int>(w + 2)) << t.topic << std::setw(28) << t.type
+        << std::right << std::setw(10) << t.stored << std::setw(8) << t.lost << "\n";
+  }
+  for (const auto& f : s.files) out << "  file: " << f << "\n";
+  if (!s.error.empty()) out << "  ERROR: " << s.error << "\n";
+  return out.str();
+}
+
+namespace {
+dds::ParticipantOptions options(const config::RecorderConfig& cfg, uint32_t domain,
+                                const std::string& suffix, dds::DiscoveryMonitor* listener) {
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.profiles_file = cfg.dds().profiles_file();
+  o.name = cfg.name() + suffix;
+  o.listener = listener;
+  return o;
+}
+}  // namespace
+
+RecorderNode::RecorderNode(const config::RecorderConfig& cfg, uint32_t domain,
+                           app::ShutdownSignal& shutdown)
+    : cfg_(cfg),
+      shutdown_(shutdown),
+      filter_({cfg.topics().begin(), cfg.topics().end()}, cfg.include_regex(), cfg.exclude_regex()),
+      status_participant_(options(cfg, domain, "", nullptr)),
+      status_(status_participant_, cfg.name(), cfg.dds().status_period_s()),
+      raw_participant_(options(cfg, domain, "_raw", &monitor_)) {
+  registry_.load_folder(paths::idl_dir());
+  (void)record::parse_compression(cfg_.compression());  // checked before any file exists
+  open_file();
+  status_.set_state(msg::SERVICE_READY, "recording to " + cfg_.output());
+}
+
+RecorderNode::~RecorderNode() {
+  // Readers go before the participant that owns them.
+  subs_.clear();
+}
+
+void RecorderNode::open_file() {
+  const bool splitting = cfg_.split_size_mib() > 0 || cfg_.split_duration_s() > 0;
+  const std::string path = part_path(cfg_.output(), part_, splitting);
+  record::WriterOptions wo;
+  wo.library = "argus-record";
+  wo.compression = record::parse_compression(cfg_.compression());
+  wo.chunk_size = static_cast<size_t>(cfg_.chunk_size_kib()) * 1024;
+  writer_ = std::make_unique<record::McapWriter>(path, wo);
+  schema_ids_.clear();
+  for (auto& [topic, sub] : subs_) sub.channel = -1;
+  summary_.files.push_back(path);
+  file_started_ = Clock::now();
+  ARGUS_INFO("recording to " << path);
+}
+
+void RecorderNode::close_file() {
+  if (!writer_) return;
+  std::map<std::string, std::string> counts;
+  for (const auto& [topic, sub] : subs_) {
+    counts["stored." + topic] = std::to_string(sub.summary.stored);
+    counts["lost." + topic] = std::to_string(sub.reader->dropped() + sub.reader->lost());
+  }
+  writer_->add_metadata("argus.recorder", counts);
+  writer_->close();
+  summary_.bytes_written += writer_->stats().bytes_written;
+  writer_.reset();
+}
+
+int RecorderNode::channel_for(const std::string& topic, Subscription& sub) {
+  if (sub.channel >= 0) return sub.channel;
+  uint16_t schema = 0;
+  if (sub.idl) {
+    auto it = schema_ids_.find(sub.type);
+    if (it == schema_ids_.end()) {
+      const std::string text = registry_.schema_text(sub.type);
+      it = schema_ids_
+               .emplace(sub.type, writer_->add_schema(sub.type, "omgidl",
+                                                      {reinterpret_cast<const uint8_t*>(text.data()), text.size()}))
+               .first;
+    }
+    schema = it->second;
+  }
+  sub.channel = writer_->add_channel(schema, topic, "cdr", {{"dds_type", sub.type}});
+  return sub.channel;
+}
+
+void RecorderNode::discover() {
+  for (const auto& t : monitor_.topics()) {
+    if (t.writers == 0 || subs_.count(t.name) != 0 || !filter_.selected(t.name)) continue;
+    Subscription sub;
+    sub.type = t.type_name;
+    sub.idl = registry_.find(t.type_name);
+    if (!sub.idl) {
+      ARGUS_WARN("type " << t.type_name << " of '" << t.name
+                         << "' is not in the installed IDL: recorded without a schema");
+    }
+    dds::ReaderOptions ro;
+    ro.queue_capacity = cfg_.queue_capacity();
+    const char* profile = t.writers_keep_history ? qos::kLosslessHistory : qos::kLossless;
+    sub.reader = std::make_unique<dds::RawReader>(raw_participant_, t.name, t.type_name, profile, ro);
+    sub.summary.topic = t.name;
+    sub.summary.type = t.type_name;
+    ARGUS_INFO("recording '" << t.name << "' (" << t.type_name << ")");
+    subs_.emplace(t.name, std::move(sub));
+  }
+}
+
+size_t RecorderNode::drain() {
+  size_t n = 0;
+  dds::RawSample sample;
+  dds::SampleMeta meta;
+  for (auto& [topic, sub] : subs_) {
+    while (sub.reader->take(sample, &meta)) {
+      const auto log_time = static_cast<uint64_t>(meta.reception_timestamp_ns);
+      std::optional<int64_t> stamp;
+      if (sub.idl) stamp = leading_stamp_ns(*sub.idl, sample.bytes);
+      const auto publish_time = static_cast<uint64_t>(stamp.value_or(meta.source_timestamp_ns));
+      const int ch = channel_for(topic, sub);
+      writer_->write(static_cast<uint16_t>(ch), sub.sequence++, log_time, publish_time, sample.bytes);
+      ++sub.summary.stored;
+      sub.summary.bytes += sample.bytes.size();
+      status_.add_in();
+      ++n;
+    }
+  }
+  return n;
+}
+
+RecordSummary RecorderNode::run() {
+  const auto start = Clock::now();
+  auto last_discovery = Clock::time_point{};
+  auto last_flush = Clock::now();
+  const auto discovery_period = std::chrono::nanoseconds(time::s_to_ns(cfg_.discovery_period_s()));
+  const auto flush_period = std::chrono::nanoseconds(time::s_to_ns(cfg_.flush_period_s()));
+  status_.set_state(msg::SERVICE_RUNNING, "recording");
+  try {
+    for (;;) {
+      const bool stopping = shutdown_.requested();
+      const auto now = Clock::now();
+      if (!stopping && now - last_discovery >= discovery_period) {
+        last_discovery = now;
+        discover();
+      }
+      const size_t got = drain();
+      if (now - last_flush >= flush_period) {
+        // Chunks reach the disk at least every flush period: a kill -9 loses at most that.
+        writer_->flush_chunk();
+        last_flush = now;
+      }
+      const bool split_size = cfg_.split_size_mib() > 0 &&
+                              writer_->stats().bytes_written + writer_->pending_bytes() >= cfg_.split_size_mib() << 20;
+      const bool split_time = cfg_.split_duration_s() > 0 &&
+                              now - file_started_ >= std::chrono::nanoseconds(time::s_to_ns(cfg_.split_duration_s()));
+      if (!stopping && (split_size || split_time)) {
+        close_file();
+        ++part_;
+        open_file();
+      }
+      if (stopping) {
+        // Take what already arrived, then finish the file.
+        if (got == 0) break;
+        continue;
+      }
+      if (got == 0) shutdown_.wait_for(5ms);
+    }
+    close_file();
+  } catch (const Error& e) {
+    summary_.error = e.what();
+    ARGUS_ERROR(e.what());
+    status_.set_state(msg::SERVICE_FAILED, e.what());
+  }
+  for (auto& [topic, sub] : subs_) {
+    sub.summary.lost = sub.reader->dropped() + sub.reader->lost();
+    summary_.topics.push_back(sub.summary);
+  }
+  summary_.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  status_.set_state(msg::SERVICE_STOPPING, "recording finished");
+  return summary_;
+}
+
+}  // namespace argus::recorder
