@@ -2,8 +2,9 @@
 find_package(ZLIB REQUIRED)
 find_library(ZSTD_LIBRARY zstd REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)
-add_library(argus_record STATIC mcap_format.cpp mcap_writer.cpp mcap_reader.cpp)
-target_link_libraries(argus_record PUBLIC argus_core ZLIB::ZLIB ${ZSTD_LIBRARY} ${LZ4_LIBRARY})
+find_package(nlohmann_json 3 REQUIRED)
+add_library(argus_record STATIC mcap_format.cpp mcap_writer.cpp mcap_reader.cpp bag_info.cpp)
+target_link_libraries(argus_record PUBLIC argus_core nlohmann_json::nlohmann_json ZLIB::ZLIB ${ZSTD_LIBRARY} ${LZ4_LIBRARY})
 argus_warnings(argus_record)
 
 if(ARGUS_BUILD_TESTS)

@@ -1,0 +1,37 @@
+#pragma once
+// What `argus bag info` says about a recording: topics, types, counts, rates, duration, size,
+// lost counts, and whether the file is complete. Reads the data section (tolerant of damage).
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/record/mcap_reader.hpp"
+
+namespace argus::record {
+
+struct TopicInfo {
+  std::string topic, type, message_encoding, schema_encoding;
+  uint64_t messages = 0, bytes = 0;
+  uint64_t first_log_ns = 0, last_log_ns = 0;
+  int64_t lost = -1;  ///< from the recorder's metadata; -1 = not recorded
+  [[nodiscard]] double rate_hz() const;
+};
+
+struct BagInfo {
+  std::string path;
+  ScanReport scan;
+  std::vector<TopicInfo> topics;  ///< by topic name
+  uint64_t first_log_ns = 0, last_log_ns = 0;
+  [[nodiscard]] double duration_s() const;
+};
+
+/// Throws argus::Error (usage) if the file cannot be opened or is not MCAP.
+[[nodiscard]] BagInfo bag_info(const std::string& path);
+[[nodiscard]] std::string format_bag_info(const BagInfo& info);
+[[nodiscard]] nlohmann::ordered_json bag_info_json(const BagInfo& info);
+
+}  // namespace argus::record
