@@ -1,0 +1,152 @@
+// Recording live streams: argus launch --record, the official reader on the result, content
+// identical to what a live subscriber saw, and recovery after kill -9 of the recorder.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "argus/msg/sensorPubSubTypes.h"
+#include "common/core/checksum.hpp"
+#include "common/core/time.hpp"
+#include "common/record/mcap_reader.hpp"
+#include "tests/support/scenario.hpp"
+
+namespace argus::test {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+struct Recorded {
+  uint64_t seq;
+  uint64_t fnv;
+  uint64_t log_ns;
+};
+
+// Image messages of `topic` in a recording, decoded with the generated type.
+std::vector<Recorded> recorded_images(const std::string& file, const std::string& topic,
+                                      record::ScanReport* report) {
+  std::map<uint16_t, std::string> topics;
+  std::vector<Recorded> out;
+  record::ScanVisitor v;
+  v.on_channel = [&](const record::ChannelRecord& c) { topics[c.id] = c.topic; };
+  v.on_message = [&](const record::MessageView& m) {
+    if (topics[m.channel_id] != topic) return;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
+    std::copy(m.data.begin(), m.data.end(), payload.data);
+    payload.length = static_cast<uint32_t>(m.data.size());
+    msg::ImagePubSubType type;
+    msg::Image image;
+    if (!type.deserialize(&payload, &image)) return;
+    out.push_back({image.header().seq(), fnv1a64(image.data()), m.log_time_ns});
+  };
+  *report = record::scan_mcap(file, v);
+  return out;
+}
+
+int official_reader(const std::string& file, std::string* out) {
+  Process node("/usr/bin/node", {std::string(ARGUS_SOURCE_DIR) + "/tests/mcap_check/check.mjs", file});
+  const auto code = node.wait(60s);
+  *out = node.out() + node.err();
+  return code.value_or(-1);
+}
+
+TEST(Record, LaunchWithRecordKeepsEveryFrameAsTheSubscriberSawIt) {
+  constexpr int kFrames = 45;
+  const std::string topic = unique_name("rec") + "/image";
+  const std::string manifest =
+      "process {\n"
+      "  name: \"camera\"\n"
+      "  binary: \"argus-camera\"\n"
+      "  args: [\"--topic\", \"" + topic + "\", \"--rate\", \"30\", \"--frames\", \"" +
+      std::to_string(kFrames) + "\", \"--wait-subscribers\", \"2\"]\n"
+      "  required: false\n"
+      "}\n"
+      "process {\n"
+      "  name: \"probe\"\n"
+      "  binary: \"argus-image-probe\"\n"
+      "  args: [\"--topic\", \"" + topic + "\", \"--count\", \"" + std::to_string(kFrames) + "\"]\n"
+      "  ends_run: true\n"
+      "}\n";
+  const std::string file = fs::path(write_temp_file("placeholder", "")).parent_path() / "run.mcap";
+  Scenario s(write_temp_file("launch.pbtxt", manifest), {"--record", file});
+  const auto code = s.wait_exit(90s);
+  ASSERT_EQ(code, 0) << s.output();
+  EXPECT_NE(s.output().find("recorder ready"), std::string::npos) << s.output();
+  s.expect_clean();
+
+  std::string check;
+  ASSERT_EQ(official_reader(file, &check), 0) << check;
+  const auto j = nlohmann::json::parse(check);
+  EXPECT_EQ(j["topics"][topic], kFrames) << check;
+
+  record::ScanReport report;
+  const auto images = recorded_images(file, topic, &report);
+  EXPECT_TRUE(report.complete);
+  ASSERT_EQ(images.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(report.metadata["argus.recorder"]["lost." + topic], "0");
+  // Content: the same checksums the live subscriber printed, frame by frame.
+  const std::regex line(R"(image seq=(\d+) .* fnv1a=([0-9a-f]{16}))");
+  std::map<uint64_t, uint64_t> live;
+  const std::string out = s.output();
+  for (std::sregex_iterator it(out.begin(), out.end(), line), end; it != end; ++it) {
+    live[std::stoull((*it)[1])] = std::stoull((*it)[2], nullptr, 16);
+  }
+  ASSERT_EQ(live.size(), static_cast<size_t>(kFrames));
+  for (const auto& r : images) EXPECT_EQ(live.at(r.seq), r.fnv) << "frame " << r.seq;
+}
+
+TEST(Record, KillNineThenRecoverKeepsEverythingButTheLastHalfSecond) {
+  DomainLease domain;
+  const std::string topic = unique_name("rec") + "/image";
+  const fs::path dir = fs::path(write_temp_file("placeholder", "")).parent_path();
+  Process camera(binary_path("argus-camera"),
+                 {"--domain", domain.str(), "--topic", topic, "--rate", "30",
+                  "--set", "moving_texture.width_px=320", "--set", "moving_texture.height_px=240"});
+  std::set<std::string> killed_shm;  // what the killed recorders leave; cleaned at the end
+  for (int run = 0; run < 3; ++run) {
+    const std::string file = (dir / ("killed" + std::to_string(run) + ".mcap")).string();
+    Process rec(binary_path("argus-record"), {"--domain", domain.str(), "-o", file, "--topics", topic});
+    ASSERT_TRUE(eventually([&] { return rec.err().find("recording '" + topic) != std::string::npos; }, 20s))
+        << rec.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500 + 370 * run));  // a different moment each run
+    const auto shm = launch::mapped_shm_files(rec.pid());
+    killed_shm.insert(shm.begin(), shm.end());
+    const int64_t killed_at = time::wall_clock_ns();
+    rec.signal(SIGKILL);
+    ASSERT_EQ(rec.wait(10s), 128 + SIGKILL);
+
+    const std::string fixed = (dir / ("fixed" + std::to_string(run) + ".mcap")).string();
+    Process recover(binary_path("argus"), {"bag", "recover", file, "-o", fixed});
+    ASSERT_EQ(recover.wait(60s), 0) << recover.err();
+    std::string check;
+    ASSERT_EQ(official_reader(fixed, &check), 0) << check;
+
+    record::ScanReport report;
+    const auto images = recorded_images(fixed, topic, &report);
+    ASSERT_TRUE(report.complete);
+    ASSERT_GT(images.size(), 20u) << "run " << run;
+    for (size_t i = 1; i < images.size(); ++i) {
+      ASSERT_EQ(images[i].seq, images[i - 1].seq + 1) << "gap in run " << run;
+    }
+    // Chunks reach the disk at least every 0.5 s: what was received before then is kept
+    // (0.25 s of slack for this busy 2-core machine).
+    const double lag_s = time::ns_to_s(killed_at - static_cast<int64_t>(images.back().log_ns));
+    EXPECT_LT(lag_s, 0.75) << "run " << run << ": the last recovered frame is " << lag_s << " s old";
+  }
+  camera.signal(SIGTERM);
+  EXPECT_EQ(camera.wait(10s), 0);
+  // No launcher ran here: the test removes what the killed recorders left, and checks it could.
+  (void)launch::remove_unused_shm_files(killed_shm);
+  for (const auto& f : killed_shm) EXPECT_FALSE(fs::exists(f)) << f;
+}
+
+}  // namespace
+}  // namespace argus::test
