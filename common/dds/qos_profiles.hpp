@@ -16,6 +16,8 @@ inline constexpr const char* kLossless = "lossless";
 /// Lossless reader that also asks writers for the history they keep (recorder, for topics
 /// whose writers are all TRANSIENT_LOCAL: the frames sent before it matched).
 inline constexpr const char* kLosslessHistory = "lossless_history";
+/// Replay writers: reliable, transient local, keep-last 64 (every reader kind matches).
+inline constexpr const char* kReplay = "replay";
 /// Readers that only look (launcher readiness, `argus topic hz`): best effort, so they match
 /// every writer and never slow one down.
 inline constexpr const char* kMonitor = "monitor";

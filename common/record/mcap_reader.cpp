@@ -3,8 +3,13 @@
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <memory>
 
 #include "common/core/error.hpp"
@@ -15,6 +20,42 @@ namespace argus::record {
 namespace {
 
 std::string at(uint64_t offset) { return "at byte " + std::to_string(offset); }
+
+// A read-only mapping of a whole file.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw usage_error("recording '" + path + "' cannot be opened: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw usage_error("recording '" + path + "' is not a regular file");
+    }
+    size_ = static_cast<size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+      if (p == MAP_FAILED) {
+        ::close(fd_);
+        throw runtime_error("cannot map recording '" + path + "': " + std::strerror(errno));
+      }
+      data_ = static_cast<const uint8_t*>(p);
+      ::madvise(p, size_, MADV_SEQUENTIAL);
+    }
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<uint8_t*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  [[nodiscard]] std::span<const uint8_t> bytes() const { return {data_, size_}; }
+
+ private:
+  int fd_ = -1;
+  const uint8_t* data_ = nullptr;
+  size_t size_ = 0;
+};
 
 std::vector<uint8_t> decompress(const std::string& compression, std::span<const uint8_t> in,
                                 uint64_t size) {
@@ -100,19 +141,20 @@ uint64_t visit_chunk_records(std::span<const uint8_t> body, const ScanVisitor& v
 }  // namespace
 
 ScanReport scan_mcap(const std::string& path, const ScanVisitor& v) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw usage_error("recording '" + path + "' cannot be opened");
-  std::vector<uint8_t> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Mapped, not read: a recording can be larger than memory; pages come and go as needed.
+  const MappedFile mapped(path);
+  const std::span<const uint8_t> file = mapped.bytes();
   ScanReport r;
   r.file_size = file.size();
   if (file.size() < 8 || std::memcmp(file.data(), kMagic, 8) != 0) {
     throw usage_error("'" + path + "' is not an MCAP file (no MCAP magic at its start)");
   }
-  const std::span<const uint8_t> all(file);
+  const std::span<const uint8_t> all = file;
   uint64_t pos = 8;
   bool data_end = false;
   uint64_t summary_start_seen = 0;
   while (pos < file.size()) {
+    if (v.keep_going && !v.keep_going()) break;
     if (file.size() - pos < 9) {
       r.problems.push_back(std::to_string(file.size() - pos) + " stray bytes " + at(pos) + " (torn record)");
       break;
@@ -145,6 +187,7 @@ ScanReport scan_mcap(const std::string& path, const ScanVisitor& v) {
           break;
         }
         case Opcode::kChunk: {
+          if (v.skip_chunks) break;
           ChunkInfo ci;
           ci.offset = record_start;
           ci.start_time_ns = rec.u64();

@@ -60,6 +60,11 @@ struct ScanVisitor {
   std::function<void(const SchemaRecord&)> on_schema;
   std::function<void(const ChannelRecord&)> on_channel;
   std::function<void(const MessageView&)> on_message;
+  /// Return false to stop the scan early (after the current message).
+  std::function<bool()> keep_going;
+  /// Skip the contents of chunks (no decompression): a quick look at the records outside them
+  /// (argus writers put schemas and channels there).
+  bool skip_chunks = false;
 };
 
 /// Reads `path` front to back (data section only; the summary is checked, not needed).

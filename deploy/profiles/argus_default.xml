@@ -145,6 +145,21 @@
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
+    <!-- Replay writers: reliable and transient local, so that every kind of reader matches
+         (volatile and transient-local ones) and late joiners get the last messages. -->
+    <data_writer profile_name="replay">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>5</sec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
     <!-- The recorder's reader for topics whose writers keep history (transient local): it
          also gets what they sent before it matched. -->
     <data_reader profile_name="lossless_history">

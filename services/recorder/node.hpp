@@ -13,7 +13,7 @@
 #include "common/idl/idl_types.hpp"
 #include "common/record/mcap_writer.hpp"
 #include "recorder.pb.h"
-#include "services/recorder/core/topic_filter.hpp"
+#include "common/core/topic_filter.hpp"
 
 namespace argus::recorder {
 

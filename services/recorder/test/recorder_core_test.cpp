@@ -6,7 +6,7 @@
 #include "argus/msg/systemPubSubTypes.h"
 #include "common/core/error.hpp"
 #include "services/recorder/core/publish_time.hpp"
-#include "services/recorder/core/topic_filter.hpp"
+#include "common/core/topic_filter.hpp"
 #include "services/recorder/node.hpp"
 
 namespace argus::recorder {

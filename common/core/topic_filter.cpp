@@ -1,8 +1,8 @@
-#include "services/recorder/core/topic_filter.hpp"
+#include "common/core/topic_filter.hpp"
 
 #include "common/core/error.hpp"
 
-namespace argus::recorder {
+namespace argus {
 namespace {
 std::regex compile(const std::string& expr, const char* what) {
   try {
@@ -26,4 +26,4 @@ bool TopicFilter::selected(const std::string& topic) const {
   return topics_.count(topic) != 0 || (has_include_ && std::regex_match(topic, include_));
 }
 
-}  // namespace argus::recorder
+}  // namespace argus

@@ -1,5 +1,5 @@
 #pragma once
-// Which topics a recording takes: an explicit list, an include expression, an exclude
+// Which topics a tool takes (recorder, replay): an explicit list, an include expression, an exclude
 // expression. Pure.
 
 #include <regex>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace argus::recorder {
+namespace argus {
 
 class TopicFilter {
  public:
@@ -23,4 +23,4 @@ class TopicFilter {
   std::regex include_, exclude_;
 };
 
-}  // namespace argus::recorder
+}  // namespace argus

@@ -1,0 +1,51 @@
+// argus-play: republishes a recording byte for byte under its original topic and type names.
+//
+//   argus-play run.mcap                       as recorded
+//   argus-play run.mcap --rate 2 --loop       twice as fast, again and again
+//   argus-play run.mcap --fast --topics camera/image --start-offset 10 --duration 5
+
+#include <iostream>
+
+#include "common/app/service_cli.hpp"
+#include "common/app/shutdown.hpp"
+#include "common/core/log.hpp"
+#include "common/dds/participant.hpp"
+#include "services/replay/node.hpp"
+
+int main(int argc, char** argv) {
+  const std::string binary = "argus-play";
+  argus::log::set_service_name(binary);
+  argus::app::ServiceCli cli(binary, "Republishes a recording (MCAP) byte for byte under its "
+                                     "original topic and type names.");
+  std::string input;
+  cli.app().add_option("input", input, "Recording (.mcap); or set 'input' in the config");
+  std::vector<std::string> topics;
+  cli.app().add_option("--topics", topics, "Topics to replay (default: all)");
+  cli.add_config_option("--rate", "rate", "Recorded seconds per wall second");
+  cli.add_config_flag("--fast", "fast", "As fast as possible");
+  cli.add_config_flag("--loop", "loop", "Start again at the end");
+  cli.add_config_option("--start-offset", "start_offset_s", "Skip the first S seconds");
+  cli.add_config_option("--duration", "duration_s", "Play S seconds");
+  cli.add_config_option("--regex", "include_regex", "Also replay topics matching this expression");
+  cli.add_config_option("--exclude", "exclude_regex", "Never replay topics matching this expression");
+  cli.add_config_option("--delay", "delay_s", "Wait S seconds for subscribers before the first message");
+  if (const auto code = cli.parse(argc, argv)) return *code;
+  return argus::app::run_main(binary, [&] {
+    argus::config::ReplayConfig cfg;
+    argus::config::LoadedConfig loaded;
+    if (cli.load(&cfg, &loaded)) return 0;
+    if (!input.empty()) cfg.set_input(input);
+    for (const auto& t : topics) cfg.add_topics(t);
+    loaded.check(!cfg.input().empty(), "input", "name the recording to play");
+    argus::log::set_service_name(cfg.name());
+    const uint32_t domain = argus::dds::resolve_domain(cli.domain_flag(), cfg.dds().domain_id());
+    argus::app::ShutdownSignal shutdown;
+    argus::replay::PlaySummary summary;
+    {
+      argus::replay::ReplayNode node(cfg, domain, shutdown);
+      summary = node.run();
+    }
+    std::cout << argus::replay::format_summary(summary) << std::flush;
+    return 0;
+  });
+}

@@ -1,0 +1,59 @@
+#pragma once
+// argus-play's DDS node: reads a recording front to back (streaming, one chunk at a time) and
+// republishes each selected message's bytes verbatim through a raw writer of its topic and
+// type, paced by the recorded log times, with a simulation clock on system/clock.
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "argus/msg/systemPubSubTypes.h"
+#include "common/app/shutdown.hpp"
+#include "common/core/topic_filter.hpp"
+#include "common/dds/raw_type.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/record/mcap_reader.hpp"
+#include "replay.pb.h"
+#include "services/replay/core/playback_clock.hpp"
+
+namespace argus::replay {
+
+struct PlaySummary {
+  uint64_t published = 0;
+  uint64_t skipped = 0;      ///< outside the selection, offset or duration
+  uint64_t failed = 0;       ///< writes DDS refused
+  uint64_t loops = 0;
+  double elapsed_s = 0;
+  std::map<std::string, uint64_t> per_topic;
+  std::vector<std::string> problems;  ///< from the reader: damaged parts skipped
+};
+
+[[nodiscard]] std::string format_summary(const PlaySummary& s);
+
+class ReplayNode {
+ public:
+  ReplayNode(const config::ReplayConfig& cfg, uint32_t domain, app::ShutdownSignal& shutdown);
+  ~ReplayNode();
+  PlaySummary run();
+
+ private:
+  struct Channel {
+    std::string topic, type;
+    dds::RawWriter* writer = nullptr;  // null: not selected
+  };
+  void on_channel(const record::ChannelRecord& c);
+  void play_once(PlaySummary& s);
+
+  config::ReplayConfig cfg_;
+  app::ShutdownSignal& shutdown_;
+  TopicFilter filter_;
+  dds::Participant typed_participant_;   // status and clock
+  dds::StatusPublisher status_;
+  std::unique_ptr<dds::Writer<msg::ClockPubSubType>> clock_writer_;
+  dds::Participant raw_participant_;     // raw writers of the recorded types
+  std::map<uint16_t, std::string> schema_names_;
+  std::map<uint16_t, Channel> channels_;
+  std::map<std::string, std::unique_ptr<dds::RawWriter>> writers_;  // by topic
+};
+
+}  // namespace argus::replay

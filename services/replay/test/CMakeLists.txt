@@ -1,0 +1,1 @@
+argus_add_gtest(NAME replay_test SOURCES playback_clock_test.cpp LIBS replay_core LABELS unit)
