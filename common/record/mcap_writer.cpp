@@ -155,33 +155,37 @@ void McapWriter::flush_chunk() {
     if (LZ4F_isError(n) != 0) throw runtime_error(std::string("lz4: ") + LZ4F_getErrorName(n));
     body = std::span<const uint8_t>(compressed_.data(), n);
   }
-  Buffer b;
+  // The chunk record's fixed part, then its body straight from the chunk buffer (no copy),
+  // then the message indexes.
+  const std::string compression = compression_name(options_.compression);
   const uint64_t chunk_offset = offset_;
-  const size_t r = b.begin_record(Opcode::kChunk);
-  b.u64(chunk_start_);
-  b.u64(chunk_end_);
-  b.u64(raw.size());
-  b.u32(options_.crc ? crc32(raw) : 0);
-  b.str(compression_name(options_.compression));
-  b.u64(body.size());
-  b.raw(body);
-  b.end_record(r);
-  const uint64_t chunk_length = b.size();
-  // Message indexes follow their chunk.
+  Buffer head;
+  head.u8(static_cast<uint8_t>(Opcode::kChunk));
+  head.u64(8 + 8 + 8 + 4 + 4 + compression.size() + 8 + body.size());
+  head.u64(chunk_start_);
+  head.u64(chunk_end_);
+  head.u64(raw.size());
+  head.u32(options_.crc ? crc32(raw) : 0);
+  head.str(compression);
+  head.u64(body.size());
+  const uint64_t chunk_length = head.size() + body.size();
+  Buffer index;
   ChunkIndexEntry ci{chunk_start_, chunk_end_, chunk_offset, chunk_length, {}, 0, body.size(), raw.size()};
   for (const auto& [channel, entries] : chunk_index_) {
-    ci.index_offsets[channel] = chunk_offset + b.size();
-    const size_t m = b.begin_record(Opcode::kMessageIndex);
-    b.u16(channel);
-    b.u32(static_cast<uint32_t>(entries.size() * 16));
+    ci.index_offsets[channel] = chunk_offset + chunk_length + index.size();
+    const size_t m = index.begin_record(Opcode::kMessageIndex);
+    index.u16(channel);
+    index.u32(static_cast<uint32_t>(entries.size() * 16));
     for (const auto& [t, off] : entries) {
-      b.u64(t);
-      b.u64(off);
+      index.u64(t);
+      index.u64(off);
     }
-    b.end_record(m);
+    index.end_record(m);
   }
-  ci.index_length = b.size() - chunk_length;
-  emit(b.data());  // one write per chunk: a killed writer leaves whole chunks or a torn last one
+  ci.index_length = index.size();
+  emit(head.data());
+  emit(body);
+  emit(index.data());
   chunk_indexes_.push_back(std::move(ci));
   ++stats_.chunks;
   chunk_.clear();

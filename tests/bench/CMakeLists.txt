@@ -4,3 +4,8 @@ add_executable(transport_bench transport_bench.cpp)
 target_link_libraries(transport_bench PRIVATE argus_dds argus_test_support CLI11::CLI11)
 argus_warnings(transport_bench)
 set_target_properties(transport_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(mcap_write_bench mcap_write_bench.cpp)
+target_link_libraries(mcap_write_bench PRIVATE argus_record CLI11::CLI11)
+argus_warnings(mcap_write_bench)
+set_target_properties(mcap_write_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

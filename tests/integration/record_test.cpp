@@ -129,13 +129,24 @@ TEST(Record, KillNineThenRecoverKeepsEverythingButTheLastHalfSecond) {
     std::string check;
     ASSERT_EQ(official_reader(fixed, &check), 0) << check;
 
-    record::ScanReport report;
+    record::ScanReport report, torn;
     const auto images = recorded_images(fixed, topic, &report);
+    const auto in_torn_file = recorded_images(file, topic, &torn);
     ASSERT_TRUE(report.complete);
+    EXPECT_FALSE(torn.complete);
     ASSERT_GT(images.size(), 20u) << "run " << run;
-    for (size_t i = 1; i < images.size(); ++i) {
-      ASSERT_EQ(images[i].seq, images[i - 1].seq + 1) << "gap in run " << run;
+    // Recovery keeps every message of every complete chunk, in order.
+    ASSERT_EQ(images.size(), in_torn_file.size()) << "run " << run;
+    for (size_t i = 0; i < images.size(); ++i) {
+      ASSERT_EQ(images[i].seq, in_torn_file[i].seq) << "run " << run;
+      ASSERT_EQ(images[i].fnv, in_torn_file[i].fnv) << "run " << run;
+      if (i > 0) {
+        ASSERT_GT(images[i].seq, images[i - 1].seq) << "run " << run;
+      }
     }
+    // (Gaps between frames are the live stream's business: a keep-last camera writer may
+    // overwrite a frame a starved recorder did not fetch in time; the recorder counts those
+    // as lost when it ends normally. The launch --record test asserts zero loss.)
     // Chunks reach the disk at least every 0.5 s: what was received before then is kept
     // (0.25 s of slack for this busy 2-core machine).
     const double lag_s = time::ns_to_s(killed_at - static_cast<int64_t>(images.back().log_ns));
