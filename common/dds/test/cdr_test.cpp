@@ -11,6 +11,7 @@
 #include "argus/msg/systemPubSubTypes.h"
 #include "common/dds/raw_type.hpp"
 #include "common/dds/test/test_messages.hpp"
+#include "tests/support/cdr.hpp"
 
 namespace argus::dds {
 namespace {
@@ -18,10 +19,8 @@ namespace {
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 template <typename PubSubType>
-std::vector<uint8_t> serialize(PubSubType& type, typename PubSubType::type& message) {
-  SerializedPayload_t payload(type.getSerializedSizeProvider(&message)());
-  EXPECT_TRUE(type.serialize(&message, &payload));
-  return {payload.data, payload.data + payload.length};
+std::vector<uint8_t> serialize(PubSubType&, typename PubSubType::type& message) {
+  return argus::test::serialize_sample<PubSubType>(message);
 }
 
 TEST(Cdr, ImageRoundTripIsByteIdentical) {

@@ -12,6 +12,7 @@
 #include "common/dds/raw_type.hpp"
 #include "common/dds/topics.hpp"
 #include "common/dds/test/test_messages.hpp"
+#include "tests/support/cdr.hpp"
 #include "tests/support/domain.hpp"
 #include "tests/support/process.hpp"
 
@@ -19,13 +20,9 @@ namespace argus::dds {
 namespace {
 
 using namespace std::chrono_literals;
-using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 std::vector<uint8_t> serialize(msg::Image& m) {
-  msg::ImagePubSubType type;
-  SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-  EXPECT_TRUE(type.serialize(&m, &payload));
-  return {payload.data, payload.data + payload.length};
+  return argus::test::serialize_sample<msg::ImagePubSubType>(m);
 }
 
 ParticipantOptions options(uint32_t domain, const std::string& name) {

@@ -2,7 +2,7 @@
 
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
-#include <fastdds/rtps/common/SerializedPayload.h>
+#include "tests/support/cdr.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -18,10 +18,7 @@ namespace {
 
 template <typename PubSubType>
 std::vector<uint8_t> serialize(typename PubSubType::type& m) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-  EXPECT_TRUE(type.serialize(&m, &payload));
-  return {payload.data, payload.data + payload.length};
+  return argus::test::serialize_sample<PubSubType>(m);
 }
 
 class IdlTest : public ::testing::Test {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
+#include "tests/support/cdr.hpp"
 
 #include "argus/msg/sensorPubSubTypes.h"
 #include "argus/msg/systemPubSubTypes.h"
@@ -28,10 +28,7 @@ TEST(TopicFilter, AllByDefaultListsAndExpressions) {
 
 template <typename PubSubType>
 std::vector<uint8_t> serialize(typename PubSubType::type& m) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-  EXPECT_TRUE(type.serialize(&m, &payload));
-  return {payload.data, payload.data + payload.length};
+  return argus::test::serialize_sample<PubSubType>(m);
 }
 
 TEST(PublishTime, ReadsTheHeaderStampOfAnyArgusMessage) {
