@@ -3,7 +3,7 @@ find_package(ZLIB REQUIRED)
 find_library(ZSTD_LIBRARY zstd REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(argus_record STATIC mcap_format.cpp mcap_writer.cpp mcap_reader.cpp bag_info.cpp)
+add_library(argus_record STATIC mcap_format.cpp mcap_writer.cpp mcap_reader.cpp bag_info.cpp bag_diff.cpp)
 target_link_libraries(argus_record PUBLIC argus_core nlohmann_json::nlohmann_json ZLIB::ZLIB ${ZSTD_LIBRARY} ${LZ4_LIBRARY})
 argus_warnings(argus_record)
 

@@ -1,8 +1,15 @@
 // argus bag info | recover (common/record does the work).
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 
 #include "common/core/error.hpp"
+#include "common/core/install_paths.hpp"
+#include "common/core/topic_filter.hpp"
+#include "common/record/bag_diff.hpp"
 #include "common/record/bag_info.hpp"
 #include "common/record/mcap_reader.hpp"
 #include "services/argus/commands.hpp"
@@ -12,8 +19,10 @@ namespace argus::cli {
 Command add_bag(CLI::App& app) {
   app.require_subcommand(1);
   struct Options {
-    std::string file, out;
+    std::string file, out, other;
     bool json = false;
+    std::vector<std::string> topics;
+    std::string regex, exclude;
   };
   auto o = std::make_shared<Options>();
   auto* info = app.add_subcommand("info", "Topics, types, counts, rates, duration, size, lost counts");
@@ -23,7 +32,35 @@ Command add_bag(CLI::App& app) {
       "recover", "Rebuild a valid, indexed file from a recording whose writer was killed or damaged");
   recover->add_option("file", o->file, "Damaged recording")->required()->check(CLI::ExistingFile);
   recover->add_option("-o,--output", o->out, "Recovered file")->required();
-  return [o, info]() -> int {
+  auto* diff = app.add_subcommand(
+      "diff", "Compare two recordings topic by topic, message by message (exit 0 only if identical)");
+  diff->add_option("a", o->file, "First recording")->required()->check(CLI::ExistingFile);
+  diff->add_option("b", o->other, "Second recording")->required()->check(CLI::ExistingFile);
+  diff->add_option("--topics", o->topics, "Compare only these topics");
+  diff->add_option("--regex", o->regex, "Compare also topics matching this expression");
+  diff->add_option("--exclude", o->exclude, "Never compare topics matching this expression");
+  auto* rec = app.add_subcommand("record", "Same as argus-record (all its options pass through)");
+  rec->allow_extras();
+  rec->prefix_command();
+  return [o, info, diff, rec]() -> int {
+    if (rec->parsed()) {
+      // The recorder is its own process (it has its own signals, DDS participants and exit
+      // code): run it in this process' place.
+      const std::string binary = paths::binary_dir() + "/argus-record";
+      std::vector<std::string> args{binary};
+      for (const auto& a : rec->remaining()) args.push_back(a);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(binary.c_str(), argv.data());
+      throw runtime_error("cannot start " + binary + ": " + std::strerror(errno));
+    }
+    if (diff->parsed()) {
+      const TopicFilter filter(o->topics, o->regex, o->exclude);
+      const record::DiffResult d = record::diff_recordings(o->file, o->other, filter);
+      std::cout << record::format_diff(d, o->file, o->other);
+      return d.identical() ? 0 : 1;
+    }
     if (info->parsed()) {
       const record::BagInfo bi = record::bag_info(o->file);
       std::cout << (o->json ? record::bag_info_json(bi).dump(2) + "\n" : record::format_bag_info(bi));

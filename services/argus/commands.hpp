@@ -16,7 +16,7 @@ Command add_launch(CLI::App& app);
 /// argus topic list | echo TOPIC | hz TOPIC
 Command add_topic(CLI::App& app);
 
-/// argus bag info FILE | recover FILE -o OUT
+/// argus bag info FILE | diff A B | recover FILE -o OUT
 Command add_bag(CLI::App& app);
 
 }  // namespace argus::cli

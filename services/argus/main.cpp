@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   commands.emplace_back(launch, argus::cli::add_launch(*launch));
   auto* topic = app.add_subcommand("topic", "Look at a running system: list, echo, hz");
   commands.emplace_back(topic, argus::cli::add_topic(*topic));
-  auto* bag = app.add_subcommand("bag", "Recordings (MCAP): info, recover");
+  auto* bag = app.add_subcommand("bag", "Recordings (MCAP): info, diff, record, recover");
   commands.emplace_back(bag, argus::cli::add_bag(*bag));
   try {
     app.parse(argc, argv);

@@ -101,6 +101,25 @@ TEST(Record, LaunchWithRecordKeepsEveryFrameAsTheSubscriberSawIt) {
   }
   ASSERT_EQ(live.size(), static_cast<size_t>(kFrames));
   for (const auto& r : images) EXPECT_EQ(live.at(r.seq), r.fnv) << "frame " << r.seq;
+
+  // What `argus bag info` and `argus bag diff` say about it.
+  Process info(binary_path("argus"), {"bag", "info", "--json", file});
+  ASSERT_EQ(info.wait(30s), 0) << info.err();
+  const auto bi = nlohmann::json::parse(info.out());
+  EXPECT_EQ(bi["complete"], true);
+  bool found = false;
+  for (const auto& t : bi["topics"]) {
+    if (t["topic"] != topic) continue;
+    found = true;
+    EXPECT_EQ(t["messages"], kFrames);
+    EXPECT_EQ(t["lost"], 0);
+    EXPECT_EQ(t["type"], "argus::msg::Image");
+    EXPECT_NEAR(t["rate_hz"].get<double>(), 30.0, 4.0);
+  }
+  EXPECT_TRUE(found) << info.out();
+  Process same(binary_path("argus"), {"bag", "diff", file, file, "--topics", topic});
+  EXPECT_EQ(same.wait(30s), 0) << same.out();
+  EXPECT_NE(same.out().find("identical: 1 of 1 topics the same"), std::string::npos) << same.out();
 }
 
 TEST(Record, KillNineThenRecoverKeepsEverythingButTheLastHalfSecond) {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "common/core/error.hpp"
+#include "common/record/bag_diff.hpp"
 #include "common/record/mcap_reader.hpp"
 #include "common/record/mcap_writer.hpp"
 #include "tests/support/process.hpp"
@@ -156,6 +157,39 @@ TEST_F(McapTest, NotAnMcapFileIsAClearError) {
 
 TEST_F(McapTest, UnwritableFileIsARuntimeError) {
   EXPECT_THROW(McapWriter(path("no/such/dir/x.mcap"), {}), Error);
+}
+
+TEST_F(McapTest, DiffComparesBytesNotTimes) {
+  auto write = [&](const std::string& file, uint64_t time_shift, int changed, bool extra) {
+    McapWriter w(file, {});
+    const uint16_t a = w.add_channel(0, "a", "cdr");
+    for (int i = 0; i < 10; ++i) {
+      std::vector<uint8_t> d{static_cast<uint8_t>(i), 1, 2, 3};
+      if (i == changed) d[1] = 9;
+      w.write(a, static_cast<uint32_t>(i), time_shift + static_cast<uint64_t>(i), 0, d);
+    }
+    if (extra) {
+      const uint16_t b = w.add_channel(0, "b", "cdr");
+      w.write(b, 0, 5, 0, std::vector<uint8_t>{1});
+    }
+    w.close();
+  };
+  write(path("a.mcap"), 0, -1, false);
+  write(path("b.mcap"), 1'000'000, -1, false);  // same content, other times
+  const TopicFilter all({}, "", "");
+  EXPECT_TRUE(diff_recordings(path("a.mcap"), path("b.mcap"), all).identical());
+  write(path("c.mcap"), 0, 4, true);
+  const DiffResult d = diff_recordings(path("a.mcap"), path("c.mcap"), all);
+  EXPECT_FALSE(d.identical());
+  ASSERT_EQ(d.topics.size(), 2u);
+  EXPECT_EQ(d.topics[0].topic, "a");
+  EXPECT_EQ(d.topics[0].first_difference, 4u);
+  EXPECT_EQ(d.topics[0].differing, 1u);
+  EXPECT_TRUE(d.topics[1].only_in_b);
+  // Restricted to topic "b" only, the files differ by that topic alone.
+  const DiffResult only_b = diff_recordings(path("a.mcap"), path("c.mcap"), TopicFilter({"b"}, "", ""));
+  ASSERT_EQ(only_b.topics.size(), 1u);
+  EXPECT_NE(format_diff(d, "A", "B").find("first difference at message 4"), std::string::npos);
 }
 
 TEST_F(McapTest, TheOfficialReaderReadsEveryFileWeWrite) {
