@@ -82,10 +82,10 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   fdds::DomainParticipantQos qos;
   if (argus_profile_) {
     load_profiles_once(profiles);
-    if (factory->get_participant_qos_from_profile(qos::kParticipant, qos) !=
+    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
         ReturnCode_t::RETCODE_OK) {
       throw usage_error("DDS profile file '" + profiles + "' has no participant profile '" +
-                        qos::kParticipant + "'");
+                        options.participant_profile + "'");
     }
   } else {
     qos = factory->get_default_participant_qos();

@@ -31,6 +31,8 @@ struct ParticipantOptions {
   std::string profiles_file;
   /// Participant name seen in discovery (the service instance name).
   std::string name = "argus";
+  /// Participant profile of the XML (qos::kParticipant, or qos::kParticipantUdp).
+  std::string participant_profile = "argus_participant";
   /// Discovery callbacks (e.g. a DiscoveryMonitor), installed at creation with
   /// StatusMask::none() so that readers keep their data callbacks. Must outlive the participant.
   fdds::DomainParticipantListener* listener = nullptr;

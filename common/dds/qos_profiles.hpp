@@ -5,6 +5,9 @@
 namespace argus::qos {
 
 inline constexpr const char* kParticipant = "argus_participant";
+/// Loopback UDP only (no shared memory): supervisors and tools that must survive a peer's
+/// kill -9 inside a Fast DDS shared-memory lock.
+inline constexpr const char* kParticipantUdp = "argus_participant_udp";
 /// Images and other large samples for live consumers (reliable, keep-last, data-sharing).
 inline constexpr const char* kImageStream = "image_stream";
 /// Small periodic data: state, commands, tracks.

@@ -26,6 +26,7 @@ struct Observer {
           o.domain_id = domain;
           o.name = name;
           o.listener = &monitor;
+          o.participant_profile = qos::kParticipantUdp;  // a look must never crash the looker
           return o;
         }()) {}
   dds::DiscoveryMonitor monitor;  // declared first: outlives the participant

@@ -125,6 +125,9 @@ class ReadinessWatch {
     o.domain_id = domain;
     o.name = name;
     o.listener = listener;
+    // UDP only: the launcher must outlive any child, also one killed inside a Fast DDS
+    // shared-memory lock (see the profile's comment).
+    o.participant_profile = qos::kParticipantUdp;
     return o;
   }
   dds::DiscoveryMonitor monitor_;  // outlives the participant it listens to

@@ -38,6 +38,19 @@
       </rtps>
     </participant>
 
+    <!-- Loopback UDP only, no shared memory: for supervisors and tools (the launcher, argus
+         topic). Fast DDS' shared-memory locks are not robust: a peer killed while holding one
+         can make a process that shares the segment abort later ("Interprocess mutex timeout").
+         Whoever must survive any child's death talks UDP. -->
+    <participant profile_name="argus_participant_udp">
+      <rtps>
+        <userTransports>
+          <transport_id>argus_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
     <!-- Images and other large samples for live consumers: reliable, a few frames deep,
          data-sharing whenever both ends are on this host. -->
     <data_writer profile_name="image_stream">
