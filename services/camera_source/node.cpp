@@ -89,6 +89,7 @@ dds::ParticipantOptions participant_options(const config::CameraSourceConfig& cf
   o.domain_id = domain;
   o.profiles_file = cfg.dds().profiles_file();
   o.name = cfg.name();
+  o.participant_profile = cfg.dds().participant_profile();
   return o;
 }
 }  // namespace

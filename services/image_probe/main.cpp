@@ -34,6 +34,7 @@ int run(const argus::config::ImageProbeConfig& cfg, uint32_t domain,
   po.domain_id = domain;
   po.profiles_file = cfg.dds().profiles_file();
   po.name = cfg.name();
+  po.participant_profile = cfg.dds().participant_profile();
   argus::dds::Participant participant(po);
   argus::dds::StatusPublisher status(participant, cfg.name(), cfg.dds().status_period_s());
   argus::dds::ReaderOptions ro;

@@ -57,6 +57,7 @@ dds::ParticipantOptions options(const config::RecorderConfig& cfg, uint32_t doma
   o.profiles_file = cfg.dds().profiles_file();
   o.name = cfg.name() + suffix;
   o.listener = listener;
+  o.participant_profile = cfg.dds().participant_profile();
   return o;
 }
 }  // namespace

@@ -31,6 +31,7 @@ dds::ParticipantOptions options(const config::ReplayConfig& cfg, uint32_t domain
   o.domain_id = domain;
   o.profiles_file = cfg.dds().profiles_file();
   o.name = cfg.name() + suffix;
+  o.participant_profile = cfg.dds().participant_profile();
   return o;
 }
 }  // namespace

@@ -128,15 +128,17 @@ TEST(Record, KillNineThenRecoverKeepsEverythingButTheLastHalfSecond) {
   DomainLease domain;
   const std::string topic = unique_name("rec") + "/image";
   const fs::path dir = fs::path(write_temp_file("placeholder", "")).parent_path();
-  // A recorder killed inside one of Fast DDS' shared-memory locks can make the camera abort
-  // ("Interprocess mutex timeout"): the test then starts a new camera and says so.
+  // The camera talks UDP only: a recorder killed inside one of Fast DDS' shared-memory locks
+  // could otherwise stall or abort it ("Interprocess mutex timeout"). Should it die anyway,
+  // the test starts a new one and says so.
   std::unique_ptr<Process> camera;
   auto ensure_camera = [&] {
     if (camera && camera->running()) return false;
     camera = std::make_unique<Process>(
         binary_path("argus-camera"),
         std::vector<std::string>{"--domain", domain.str(), "--topic", topic, "--rate", "30", "--set",
-                                 "moving_texture.width_px=320", "--set", "moving_texture.height_px=240"});
+                                 "moving_texture.width_px=320", "--set", "moving_texture.height_px=240",
+                                 "--set", "dds.participant_profile=argus_participant_udp"});
     return true;
   };
   (void)ensure_camera();
