@@ -74,6 +74,16 @@ bool ServiceCli::load(google::protobuf::Message* config, config::LoadedConfig* l
   return false;
 }
 
+dds::ParticipantOptions participant_options(const config::DdsConfig& dds, uint32_t domain_id,
+                                            const std::string& name) {
+  dds::ParticipantOptions o;
+  o.domain_id = domain_id;
+  o.profiles_file = dds.profiles_file();
+  o.participant_profile = dds.participant_profile();
+  o.name = name;
+  return o;
+}
+
 int run_main(const std::string& binary, const std::function<int()>& body) {
   try {
     return body();

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "common/config/loader.hpp"
+#include "common/dds/participant.hpp"
+#include "dds.pb.h"
 
 namespace argus::app {
 
@@ -67,6 +69,10 @@ class ServiceCli {
 /// Runs a service body and maps what escapes it to an exit code with a clear message:
 /// argus::Error -> its code, any other exception -> 1.
 int run_main(const std::string& binary, const std::function<int()>& body);
+
+/// Participant options from a service's `dds { }` config: the one mapping of DdsConfig.
+[[nodiscard]] dds::ParticipantOptions participant_options(const config::DdsConfig& dds,
+                                                          uint32_t domain_id, const std::string& name);
 
 /// "0.1.0 (git describe)".
 [[nodiscard]] const char* version();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/app/service_cli.hpp"
 #include "common/convert/geometry.hpp"
 #include "common/convert/image.hpp"
 #include "common/core/geometry.hpp"
@@ -82,18 +83,6 @@ std::string format_summary(const std::string& binary, const RunSummary& s) {
   return out.str();
 }
 
-namespace {
-dds::ParticipantOptions participant_options(const config::CameraSourceConfig& cfg,
-                                            uint32_t domain) {
-  dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.profiles_file = cfg.dds().profiles_file();
-  o.name = cfg.name();
-  o.participant_profile = cfg.dds().participant_profile();
-  return o;
-}
-}  // namespace
-
 CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id,
                        app::ShutdownSignal& shutdown)
     : cfg_(cfg),
@@ -102,7 +91,7 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
       source_(open_source(parse_source_spec(cfg.source()), source_params(cfg))),
       format_(frame_format(cfg)),
       intrinsics_(intrinsics_params(cfg)),
-      participant_(participant_options(cfg, domain_id)),
+      participant_(app::participant_options(cfg.dds(), domain_id, cfg.name())),
       status_(participant_, cfg.name(), cfg.dds().status_period_s()),
       image_writer_(participant_, cfg.image_topic(), cfg.qos_profile()),
       info_writer_(participant_, camera_info_topic_for(cfg), cfg.qos_profile()) {

@@ -30,12 +30,7 @@ double percentile(std::vector<double> v, double p) {
 int run(const argus::config::ImageProbeConfig& cfg, uint32_t domain,
         argus::app::ShutdownSignal& shutdown) {
   using namespace std::chrono_literals;
-  argus::dds::ParticipantOptions po;
-  po.domain_id = domain;
-  po.profiles_file = cfg.dds().profiles_file();
-  po.name = cfg.name();
-  po.participant_profile = cfg.dds().participant_profile();
-  argus::dds::Participant participant(po);
+  argus::dds::Participant participant(argus::app::participant_options(cfg.dds(), domain, cfg.name()));
   argus::dds::StatusPublisher status(participant, cfg.name(), cfg.dds().status_period_s());
   argus::dds::ReaderOptions ro;
   ro.queue_capacity = cfg.queue_capacity();

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/app/service_cli.hpp"
 #include "common/core/error.hpp"
 #include "common/core/install_paths.hpp"
 #include "common/core/log.hpp"
@@ -52,12 +53,8 @@ std::string format_summary(const RecordSummary& s) {
 namespace {
 dds::ParticipantOptions options(const config::RecorderConfig& cfg, uint32_t domain,
                                 const std::string& suffix, dds::DiscoveryMonitor* listener) {
-  dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.profiles_file = cfg.dds().profiles_file();
-  o.name = cfg.name() + suffix;
+  dds::ParticipantOptions o = app::participant_options(cfg.dds(), domain, cfg.name() + suffix);
   o.listener = listener;
-  o.participant_profile = cfg.dds().participant_profile();
   return o;
 }
 }  // namespace

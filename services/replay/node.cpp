@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "common/app/service_cli.hpp"
 #include "common/core/error.hpp"
 #include "common/core/log.hpp"
 #include "common/core/time.hpp"
@@ -27,12 +28,7 @@ std::string format_summary(const PlaySummary& s) {
 namespace {
 dds::ParticipantOptions options(const config::ReplayConfig& cfg, uint32_t domain,
                                 const std::string& suffix) {
-  dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.profiles_file = cfg.dds().profiles_file();
-  o.name = cfg.name() + suffix;
-  o.participant_profile = cfg.dds().participant_profile();
-  return o;
+  return app::participant_options(cfg.dds(), domain, cfg.name() + suffix);
 }
 }  // namespace
 
