@@ -8,7 +8,8 @@ add_library(argus_kinematics STATIC
   head.cpp
   tolerance.cpp
   cost.cpp
-  analysis.cpp)
+  analysis.cpp
+  pan_tilt_head.cpp)
 target_include_directories(argus_kinematics PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(argus_kinematics PUBLIC argus_core Eigen3::Eigen)
 argus_warnings(argus_kinematics)

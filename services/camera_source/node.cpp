@@ -38,7 +38,7 @@ SourceParams source_params(const config::CameraSourceConfig& cfg) {
   const auto spec = parse_source_spec(cfg.source());
   const bool plaza = spec.kind == SourceSpec::Kind::kSynthetic && spec.argument == "plaza_wide";
   p.world_view.world = cfg.world();
-  if (plaza && !cfg.world().has_scene()) p.world_view.world.set_scene(config::WorldConfig::PLAZA);
+  if ((plaza || is_head_driven(spec)) && !cfg.world().has_scene()) p.world_view.world.set_scene(config::WorldConfig::PLAZA);
   const auto& c = cfg.world_camera();
   p.world_view.width_px = static_cast<int>(c.width_px());
   p.world_view.height_px = static_cast<int>(c.height_px());
@@ -128,16 +128,33 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
     people_writer_ = std::make_unique<dds::Writer<msg::PeopleTruthPubSubType>>(participant_, topics::kTruthPeople,
                                                                                qos::kStateStream);
   }
+  if (source_ && source_->people_of_last_frame(probe) && cfg.world().target_id() != 0) {
+    target_writer_ = std::make_unique<dds::Writer<msg::TargetTruthPubSubType>>(participant_, topics::kTruthTarget,
+                                                                               qos::kStateStream);
+  }
   if (driven_) {
     const bool lockstep = cfg.dds().time_mode() == config::LOCKSTEP;
     // Lockstep: every state, in order. Real time: the latest (a slow renderer skips states).
-    state_reader_ = std::make_unique<dds::Reader<msg::VehicleStatePubSubType>>(
-        participant_, cfg.state_topic(), lockstep ? qos::kLossless : qos::kStateStream,
-        dds::ReaderOptions{lockstep ? 4096u : 2u});
+    const auto qos = lockstep ? qos::kLossless : qos::kStateStream;
+    const dds::ReaderOptions depth{lockstep ? 4096u : 2u};
+    if (is_head_driven(parse_source_spec(cfg.source()))) {
+      head_reader_ = std::make_unique<dds::Reader<msg::HeadStatePubSubType>>(
+          participant_, cfg.stereo_head().head_state_topic(), qos, depth);
+      const std::string& right = cfg.stereo_head().right_image_topic();
+      const auto slash = right.rfind('/');
+      right_image_writer_ = std::make_unique<dds::Writer<msg::ImagePubSubType>>(participant_, right, cfg.qos_profile());
+      right_info_writer_ = std::make_unique<dds::Writer<msg::CameraInfoPubSubType>>(
+          participant_, slash == std::string::npos ? "camera_info" : right.substr(0, slash) + "/camera_info",
+          cfg.qos_profile());
+    } else {
+      state_reader_ = std::make_unique<dds::Reader<msg::VehicleStatePubSubType>>(participant_, cfg.state_topic(),
+                                                                                 qos, depth);
+    }
   }
   const std::string frame_id = cfg.frame_id().empty() ? cfg.name() : cfg.frame_id();
   image_msg_.header().frame_id(frame_id);
-  info_msg_.header().frame_id(frame_id);
+  info_msg_.header().frame_id(head_reader_ ? frame_id + "/left" : frame_id);
+  right_info_msg_.header().frame_id(frame_id + "/right");
   const auto& p = cfg.pose();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = geometry::quaternion_from_rpy(geometry::deg_to_rad(p.roll_deg()),
@@ -146,8 +163,10 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
                    .toRotationMatrix();
   T.translation() = Eigen::Vector3d(p.x_m(), p.y_m(), p.z_m());
   info_msg_.T_world_camera(convert::to_msg(T));
-  ARGUS_INFO("source: " << (source_ ? source_->describe()
-                                      : "synthetic world from the vehicle state on '" + cfg.state_topic() + "'"));
+  ARGUS_INFO("source: " << (source_        ? source_->describe()
+                            : head_reader_ ? "synthetic world seen by the head's eyes, from the head state on '" +
+                                                 cfg.stereo_head().head_state_topic() + "'"
+                                           : "synthetic world from the vehicle state on '" + cfg.state_topic() + "'"));
   std::ostringstream rate;
   if (cfg.rate_hz() > 0) rate << cfg.rate_hz() << " Hz";
   else rate << "as fast as possible";
@@ -155,43 +174,108 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
                                << "', domain " << domain_id << ", " << rate.str());
 }
 
-uint32_t CameraNode::publish(const cv::Mat& frame, const std::string& encoding, int64_t stamp) {
+uint32_t CameraNode::publish(const cv::Mat& frame, const std::string& encoding, int64_t stamp, int eye,
+                             const world::PinholeCamera* pinhole) {
   // One stamp for the pair: consumers match CameraInfo to Image by exact stamp.
   image_msg_.header().stamp_ns(stamp);
   image_msg_.header().seq(seq_);
+  image_msg_.header().frame_id(eye == 0 ? info_msg_.header().frame_id() : right_info_msg_.header().frame_id());
   convert::to_msg(frame, encoding, image_msg_);
 
-  info_msg_.header().stamp_ns(stamp);
-  info_msg_.header().seq(seq_);
-  if (info_msg_.width_px() != static_cast<uint32_t>(frame.cols) ||
-      info_msg_.height_px() != static_cast<uint32_t>(frame.rows)) {
+  msg::CameraInfo& info = eye == 0 ? info_msg_ : right_info_msg_;
+  info.header().stamp_ns(stamp);
+  info.header().seq(seq_);
+  if (pinhole != nullptr) {
+    info.width_px(static_cast<uint32_t>(frame.cols));
+    info.height_px(static_cast<uint32_t>(frame.rows));
+    info.fx_px(pinhole->fx_px);
+    info.fy_px(pinhole->fy_px);
+    info.cx_px(pinhole->cx_px);
+    info.cy_px(pinhole->cy_px);
+  } else if (info.width_px() != static_cast<uint32_t>(frame.cols) ||
+             info.height_px() != static_cast<uint32_t>(frame.rows)) {
     const Intrinsics k = make_intrinsics(intrinsics_, frame.cols, frame.rows);
-    info_msg_.width_px(static_cast<uint32_t>(frame.cols));
-    info_msg_.height_px(static_cast<uint32_t>(frame.rows));
-    info_msg_.fx_px(k.fx_px);
-    info_msg_.fy_px(k.fy_px);
-    info_msg_.cx_px(k.cx_px);
-    info_msg_.cy_px(k.cy_px);
-    info_msg_.distortion(k.distortion);
+    info.width_px(static_cast<uint32_t>(frame.cols));
+    info.height_px(static_cast<uint32_t>(frame.rows));
+    info.fx_px(k.fx_px);
+    info.fy_px(k.fy_px);
+    info.cx_px(k.cx_px);
+    info.cy_px(k.cy_px);
+    info.distortion(k.distortion);
   }
+  auto& image_writer = eye == 0 ? image_writer_ : *right_image_writer_;
+  auto& info_writer = eye == 0 ? info_writer_ : *right_info_writer_;
   uint32_t written = 0;
-  if (image_writer_.write(image_msg_)) {
+  if (image_writer.write(image_msg_)) {
     ++written;
   } else {
-    ARGUS_WARN("image " << seq_ << " could not be written");
+    ARGUS_WARN("image " << seq_ << " could not be written on '" << image_writer.topic_name() << "'");
   }
-  if (info_writer_.write(info_msg_)) {
+  if (info_writer.write(info)) {
     ++written;
   } else {
-    ARGUS_WARN("camera_info " << seq_ << " could not be written");
+    ARGUS_WARN("camera_info " << seq_ << " could not be written on '" << info_writer.topic_name() << "'");
   }
-  ++seq_;
   status_.add_out(written);
   return written;
 }
 
+bool CameraNode::next_driven(DrivenViews& v) {
+  if (head_reader_) {
+    msg::HeadState head;
+    if (!head_reader_->take(head, nullptr, std::chrono::milliseconds(100))) return false;
+    v.stamp_ns = head.header().stamp_ns();
+    v.seq = head.header().seq();
+    v.count = 2;
+    v.T_world_camera[0] = convert::from_msg(head.T_world_left_camera());
+    v.T_world_camera[1] = convert::from_msg(head.T_world_right_camera());
+    // The lens sets the field of view: fx = zoom / pixel pitch. A NaN or non-positive zoom
+    // makes an invalid camera, which the renderer refuses (counted as a failed frame).
+    world::PinholeCamera k = driven_->camera();
+    k.fx_px = k.fy_px = head.zoom_mm() * k.width_px / cfg_.stereo_head().sensor_width_mm();
+    v.pinhole[0] = v.pinhole[1] = k;
+    return true;
+  }
+  msg::VehicleState state;
+  if (!state_reader_->take(state, nullptr, std::chrono::milliseconds(100))) return false;
+  v.stamp_ns = state.header().stamp_ns();
+  v.seq = state.header().seq();
+  v.count = 1;
+  v.T_world_camera[0] = driven_->T_world_camera(convert::from_msg(state.T_world_body()));
+  v.pinhole[0] = driven_->camera();
+  return true;
+}
+
+void CameraNode::publish_truth(int64_t stamp) {
+  if (!people_writer_ || !source_->people_of_last_frame(people_)) return;
+  people_msg_.header().stamp_ns(stamp);
+  people_msg_.header().seq(seq_);
+  people_msg_.header().frame_id("world");
+  people_msg_.people().clear();
+  for (const auto& p : people_) {
+    msg::PersonTruth t;
+    t.id(p.id);
+    t.position_m().x(p.x_m);
+    t.position_m().y(p.y_m);
+    t.position_m().z(p.z_m);
+    t.velocity_mps().x(p.vx_mps);
+    t.velocity_mps().y(p.vy_mps);
+    t.velocity_mps().z(p.vz_mps);
+    if (target_writer_ && p.id == cfg_.world().target_id()) {
+      target_msg_.header() = people_msg_.header();
+      target_msg_.id(p.id);
+      target_msg_.position_m(t.position_m());
+      target_msg_.velocity_mps(t.velocity_mps());
+      if (target_writer_->write(target_msg_)) status_.add_out();
+    }
+    if (people_msg_.people().size() < 256) people_msg_.people().push_back(t);  // the IDL bound
+  }
+  if (people_writer_->write(people_msg_)) status_.add_out();
+}
+
 RunSummary CameraNode::run_driven() {
   RunSummary s;
+  const bool lockstep = cfg_.dds().time_mode() == config::LOCKSTEP;
   if (cfg_.wait_for_subscribers() > 0) {
     // Before READY: a lockstep master starts on READY, and the first frame must find them.
     const int want = static_cast<int>(cfg_.wait_for_subscribers());
@@ -199,53 +283,75 @@ RunSummary CameraNode::run_driven() {
     while (!shutdown_.requested() && !image_writer_.wait_for_matched(want, std::chrono::milliseconds(100))) {
     }
   }
-  status_.set_state(msg::SERVICE_READY, "waiting for vehicle states");
+  status_.set_state(msg::SERVICE_READY, head_reader_ ? "waiting for head states" : "waiting for vehicle states");
   const auto start = std::chrono::steady_clock::now();
-  msg::VehicleState state;
+  DrivenViews views;
   cv::Mat raw, formatted;
   bool running = false;
+  bool announced_limit = false;
   while (!shutdown_.requested()) {
-    if (cfg_.max_frames() > 0 && s.published >= cfg_.max_frames()) break;
-    if (!state_reader_->take(state, nullptr, std::chrono::milliseconds(100))) continue;
+    const bool limit_reached = cfg_.max_frames() > 0 && s.published >= cfg_.max_frames();
+    // In lockstep the master waits for this service's every step: past max_frames it keeps
+    // answering (no frames) instead of leaving the simulation hung.
+    if (limit_reached && !lockstep) break;
+    if (!next_driven(views)) continue;
     status_.add_in();
     if (!running) {
-      status_.set_state(msg::SERVICE_RUNNING, "rendering from vehicle states");
+      status_.set_state(msg::SERVICE_RUNNING, head_reader_ ? "rendering the eyes from head states"
+                                                           : "rendering from vehicle states");
       running = true;
     }
+    if (limit_reached) {
+      if (!announced_limit) {
+        ARGUS_INFO("max_frames (" << cfg_.max_frames() << ") reached; answering the lockstep master without frames");
+        announced_limit = true;
+      }
+      steps_.done(views.stamp_ns, 0);
+      continue;
+    }
     // The frame shows the world as the state has it, and carries the state's stamp.
-    const Eigen::Isometry3d T_world_body = convert::from_msg(state.T_world_body());
-    const double t_s = time::ns_to_s(state.header().stamp_ns());
-    std::string error;
+    const double t_s = time::ns_to_s(views.stamp_ns);
     uint32_t outputs = 0;
-    if (!driven_->render(T_world_body, t_s, raw, &error)) {
-      ++s.failed;
-      status_.add_input_error();
-      ARGUS_WARN("state " << state.header().seq() << ": " << error);
-    } else {
+    bool ok = true;
+    for (int eye = 0; eye < views.count && ok; ++eye) {
+      std::string error;
+      if (!driven_->render_camera(views.T_world_camera[eye], views.pinhole[eye], t_s, raw, &error)) {
+        ARGUS_WARN("state " << views.seq << ": " << error);
+        ok = false;
+        break;
+      }
       std::string encoding;
       try {
         encoding = format_frame(raw, format_, formatted);
       } catch (const cv::Exception& e) {
-        ++s.failed;
-        status_.add_input_error();
-        ARGUS_WARN("state " << state.header().seq() << ": the frame cannot be converted: " << e.what());
-        steps_.done(state.header().stamp_ns(), 0);  // the master must not wait for it
-        continue;
+        ARGUS_WARN("state " << views.seq << ": the frame cannot be converted: " << e.what());
+        ok = false;
+        break;
       }
-      info_msg_.T_world_camera(convert::to_msg(driven_->T_world_camera(T_world_body)));
-      outputs = publish(formatted, encoding, state.header().stamp_ns());
-      ++s.published;
+      (eye == 0 ? info_msg_ : right_info_msg_).T_world_camera(convert::to_msg(views.T_world_camera[eye]));
+      outputs += publish(formatted, encoding, views.stamp_ns, eye, head_reader_ ? &views.pinhole[eye] : nullptr);
       if (s.last_format.empty()) {
         s.last_format = std::to_string(formatted.cols) + "x" + std::to_string(formatted.rows) + " " + encoding;
       }
     }
-    steps_.done(state.header().stamp_ns(), outputs);
+    if (ok) {
+      ++s.published;
+      ++seq_;
+    } else {
+      ++s.failed;
+      status_.add_input_error();
+    }
+    steps_.done(views.stamp_ns, outputs);  // also after a failure: the master must not wait for it
   }
   s.ended_by_signal = shutdown_.signal_number() != 0;
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, s.ended_by_signal ? "stop signal" : "done");
   image_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
   info_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  if (right_image_writer_) {
+    right_image_writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+    right_info_writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  }
   return s;
 }
 
@@ -310,25 +416,8 @@ RunSummary CameraNode::run() {
     const int64_t stamp = time::wall_clock_ns();
     publish(formatted, encoding, stamp);
     // Ground truth of synthetic world scenes, with the frame's stamp (exact-stamp matching).
-    if (people_writer_ && source_->people_of_last_frame(people_)) {
-      people_msg_.header().stamp_ns(stamp);
-      people_msg_.header().seq(seq_ - 1);
-      people_msg_.header().frame_id("world");
-      people_msg_.people().clear();
-      for (const auto& p : people_) {
-        if (people_msg_.people().size() >= 256) break;  // the IDL bound
-        msg::PersonTruth t;
-        t.id(p.id);
-        t.position_m().x(p.x_m);
-        t.position_m().y(p.y_m);
-        t.position_m().z(p.z_m);
-        t.velocity_mps().x(p.vx_mps);
-        t.velocity_mps().y(p.vy_mps);
-        t.velocity_mps().z(p.vz_mps);
-        people_msg_.people().push_back(t);
-      }
-      if (people_writer_->write(people_msg_)) status_.add_out();
-    }
+    publish_truth(stamp);
+    ++seq_;
     status_.add_in();
     ++s.published;
     if (s.published == 1 && cfg_.wait_for_subscribers() > 0) {

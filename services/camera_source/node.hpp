@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "argus/msg/headPubSubTypes.h"
 #include "argus/msg/sensorPubSubTypes.h"
 #include "argus/msg/truthPubSubTypes.h"
 #include "argus/msg/vehiclePubSubTypes.h"
@@ -53,10 +54,26 @@ class CameraNode {
   RunSummary run();
 
  private:
-  /// Publishes the Image + CameraInfo pair; returns how many of the two were written.
-  uint32_t publish(const cv::Mat& frame, const std::string& encoding, int64_t stamp_ns);
-  /// synthetic:city_forward: one frame per VehicleState, stamped with it; StepDone in lockstep.
+  /// Publishes the Image + CameraInfo pair of eye 0 (the only camera, or the left eye) or 1
+  /// (the right eye) with sequence seq_; returns how many of the two were written. `pinhole`:
+  /// intrinsics of this frame (an eye's zoom), else those of the config.
+  uint32_t publish(const cv::Mat& frame, const std::string& encoding, int64_t stamp_ns, int eye = 0,
+                   const world::PinholeCamera* pinhole = nullptr);
+  /// synthetic:city_forward and synthetic:stereo_head: one frame (pair) per vehicle (head)
+  /// state, stamped with it; StepDone in lockstep.
   RunSummary run_driven();
+  /// The next driving state: its stamp and sequence, and the world pose and intrinsics of
+  /// each view to render (one, or the two eyes). False when none came within 100 ms.
+  struct DrivenViews {
+    int64_t stamp_ns = 0;
+    uint64_t seq = 0;
+    int count = 0;
+    Eigen::Isometry3d T_world_camera[2];
+    world::PinholeCamera pinhole[2];
+  };
+  bool next_driven(DrivenViews& v);
+  /// Ground truth of world scenes for the frame just published: truth/people, truth/target.
+  void publish_truth(int64_t stamp_ns);
 
   config::CameraSourceConfig cfg_;
   app::ShutdownSignal& shutdown_;
@@ -69,7 +86,13 @@ class CameraNode {
   dds::Writer<msg::ImagePubSubType> image_writer_;
   dds::Writer<msg::CameraInfoPubSubType> info_writer_;
   dds::StepReporter steps_;
-  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> state_reader_;  // city_forward
+  std::unique_ptr<dds::Reader<msg::HeadStatePubSubType>> head_reader_;      // stereo_head
+  std::unique_ptr<dds::Writer<msg::ImagePubSubType>> right_image_writer_;   // stereo_head
+  std::unique_ptr<dds::Writer<msg::CameraInfoPubSubType>> right_info_writer_;
+  msg::CameraInfo right_info_msg_;
+  std::unique_ptr<dds::Writer<msg::TargetTruthPubSubType>> target_writer_;  // world target_id
+  msg::TargetTruth target_msg_;
   std::unique_ptr<dds::Writer<msg::PeopleTruthPubSubType>> people_writer_;  // world sources only
   std::vector<PersonState> people_;
   msg::PeopleTruth people_msg_;

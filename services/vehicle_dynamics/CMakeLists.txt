@@ -16,7 +16,7 @@ argus_warnings(dynamics_core)
 
 # The DDS node and argus-dynamics.
 add_library(dynamics_node STATIC node.cpp world_collision.cpp)
-target_link_libraries(dynamics_node PUBLIC dynamics_core argus_world argus_app argus_dds argus_convert argus_config)
+target_link_libraries(dynamics_node PUBLIC dynamics_core argus_kinematics argus_world argus_app argus_dds argus_convert argus_config)
 argus_warnings(dynamics_node)
 
 add_executable(argus-dynamics main.cpp)

@@ -23,7 +23,7 @@ std::string format_summary(const DynamicsSummary& s) {
   out.precision(2);
   out << "argus-dynamics: " << s.states << " states, " << s.simulated_s << " s simulated in "
       << s.elapsed_s << " s (" << (s.elapsed_s > 0 ? s.simulated_s / s.elapsed_s : 0.0)
-      << "x real time), " << s.commands << " commands applied, " << s.rejected << " rejected\n";
+      << "x real time), " << s.head_states << " head states, " << s.commands << " commands applied, " << s.rejected << " rejected\n";
   for (const auto& e : s.events) out << "  event: " << e << "\n";
   if (!s.failure.empty()) out << "  STOPPED EARLY: " << s.failure << "\n";
   return out.str();
@@ -38,11 +38,88 @@ SimulatorParams simulator_params(const config::VehicleDynamicsConfig& cfg) {
   }
   SimulatorParams p;
   p.dt_ns = static_cast<int64_t>(std::llround(1e9 / cfg.physics_rate_hz()));
-  QuadrotorSimParams q;
-  q.initial_state.position_m = {cfg.initial().x_m(), cfg.initial().y_m(), cfg.initial().z_m()};
-  q.initial_state.rpy_rad.z() = geometry::deg_to_rad(cfg.initial().yaw_deg());
-  p.quadrotor = q;
+  if (cfg.quadrotor()) {
+    QuadrotorSimParams q;
+    q.initial_state.position_m = {cfg.initial().x_m(), cfg.initial().y_m(), cfg.initial().z_m()};
+    q.initial_state.rpy_rad.z() = geometry::deg_to_rad(cfg.initial().yaw_deg());
+    p.quadrotor = q;
+  }
+  if (cfg.has_head()) {
+    p.head = triclops_head_params();  // the only preset (seed 000's ranges, seed 001's lens)
+    HeadState initial;
+    initial.joints[static_cast<size_t>(HeadJoint::kPan)].position_rad = geometry::deg_to_rad(cfg.head().initial_pan_deg());
+    initial.joints[static_cast<size_t>(HeadJoint::kTilt)].position_rad =
+        geometry::deg_to_rad(cfg.head().initial_tilt_deg());
+    initial.lens.zoom_mm = p.head->lens.zoom_mm.min;
+    initial.lens.focus_dioptre = p.head->lens.focus_dioptre.min;
+    initial.lens.aperture_f_number = p.head->lens.aperture_f_number.min;
+    const auto& pan = p.head->joints[static_cast<size_t>(HeadJoint::kPan)];
+    const auto& tilt = p.head->joints[static_cast<size_t>(HeadJoint::kTilt)];
+    if (initial.joints[0].position_rad < pan.min_rad || initial.joints[0].position_rad > pan.max_rad ||
+        initial.joints[1].position_rad < tilt.min_rad || initial.joints[1].position_rad > tilt.max_rad) {
+      throw usage_error("head.initial_pan_deg / initial_tilt_deg: outside the head's joint limits (pan " +
+                        std::to_string(geometry::rad_to_deg(pan.min_rad)) + " .. " +
+                        std::to_string(geometry::rad_to_deg(pan.max_rad)) + " deg, tilt " +
+                        std::to_string(geometry::rad_to_deg(tilt.min_rad)) + " .. " +
+                        std::to_string(geometry::rad_to_deg(tilt.max_rad)) + " deg)");
+    }
+    p.head_initial = initial;
+  }
+  if (!p.quadrotor && !p.head) throw usage_error("quadrotor: false and no head: there is nothing to simulate");
   return p;
+}
+
+kinematics::PanTiltHeadGeometry head_geometry(const config::VehicleDynamicsConfig& cfg) {
+  kinematics::PanTiltHeadGeometry g;
+  const auto& h = cfg.head();
+  g.T_world_base = Eigen::Isometry3d::Identity();
+  g.T_world_base.translate(Eigen::Vector3d(h.x_m(), h.y_m(), h.z_m()));
+  g.T_world_base.rotate(Eigen::AngleAxisd(geometry::deg_to_rad(h.yaw_deg()), Eigen::Vector3d::UnitZ()));
+  g.baseline_m = triclops_head_params().baseline_m;
+  g.tilt_height_m = h.tilt_height_m();
+  g.eye_forward_m = h.eye_forward_m();
+  return g;
+}
+
+bool from_msg(const msg::HeadCommand& in, const HeadState& current, HeadCommand& out) {
+  out = HeadCommand{};
+  JointMode mode;
+  switch (in.mode()) {
+    case msg::JOINT_POSITION: mode = JointMode::kPosition; break;
+    case msg::JOINT_VELOCITY: mode = JointMode::kVelocity; break;
+    default: return false;
+  }
+  const double values[kHeadJointCount] = {in.pan(), in.tilt(), in.vergence_left(), in.vergence_right()};
+  for (int i = 0; i < kHeadJointCount; ++i) out.joints[static_cast<size_t>(i)] = {mode, values[i]};
+  // NaN = leave the lens axis where it is heading (idl/head.idl). Focus travels in dioptres.
+  out.lens = {current.lens.zoom_mm, current.lens.focus_dioptre, current.lens.aperture_f_number};
+  if (!std::isnan(in.zoom_mm())) out.lens.zoom_mm = in.zoom_mm();
+  if (!std::isnan(in.focus_m())) out.lens.focus_dioptre = in.focus_m() > 0 ? 1.0 / in.focus_m() : in.focus_m();
+  if (!std::isnan(in.aperture_f())) out.lens.aperture_f_number = in.aperture_f();
+  return true;
+}
+
+void to_msg(const HeadPlant& head, const kinematics::PanTiltHeadGeometry& g, msg::HeadState& out) {
+  const HeadState& s = head.state();
+  const auto j = [&](HeadJoint k) -> const JointState& { return s.joints[static_cast<size_t>(k)]; };
+  out.pan_rad(j(HeadJoint::kPan).position_rad);
+  out.tilt_rad(j(HeadJoint::kTilt).position_rad);
+  out.vergence_left_rad(j(HeadJoint::kLeftVergence).position_rad);
+  out.vergence_right_rad(j(HeadJoint::kRightVergence).position_rad);
+  out.pan_rate_rps(j(HeadJoint::kPan).velocity_rad_s);
+  out.tilt_rate_rps(j(HeadJoint::kTilt).velocity_rad_s);
+  out.vergence_left_rate_rps(j(HeadJoint::kLeftVergence).velocity_rad_s);
+  out.vergence_right_rate_rps(j(HeadJoint::kRightVergence).velocity_rad_s);
+  out.zoom_mm(s.lens.zoom_mm);
+  out.focus_m(focus_distance_m(s.lens.focus_dioptre));
+  out.aperture_f(s.lens.aperture_f_number);
+  const kinematics::EyePoses eyes = kinematics::eye_poses(
+      g, {out.pan_rad(), out.tilt_rad(), out.vergence_left_rad(), out.vergence_right_rad()});
+  out.T_world_left_camera(convert::to_msg(eyes.T_world_left_camera));
+  out.T_world_right_camera(convert::to_msg(eyes.T_world_right_camera));
+  bool at_limit = false;
+  for (const auto& js : s.joints) at_limit = at_limit || js.at_limit;
+  out.at_limit(at_limit);
 }
 
 bool from_msg(const msg::NavCommand& in, NavCommand& out) {
@@ -104,22 +181,45 @@ DynamicsNode::DynamicsNode(const config::VehicleDynamicsConfig& cfg, uint32_t do
       state_writer_(participant_, cfg.state_topic(), lockstep_ ? qos::kLossless : qos::kStateStream),
       event_writer_(participant_, cfg.event_topic(), qos::kLossless),
       command_reader_(participant_, cfg.command_topic(), lockstep_ ? qos::kLossless : qos::kStateStream,
-                      dds::ReaderOptions{lockstep_ ? 4096u : 8u}) {
+                      dds::ReaderOptions{lockstep_ ? 4096u : 8u}),
+      head_geometry_(head_geometry(cfg)) {
+  if (sim_.head() != nullptr) {
+    head_writer_ = std::make_unique<dds::Writer<msg::HeadStatePubSubType>>(
+        participant_, cfg.head().state_topic(), lockstep_ ? qos::kLossless : qos::kStateStream);
+    head_reader_ = std::make_unique<dds::Reader<msg::HeadCommandPubSubType>>(
+        participant_, cfg.head().command_topic(), lockstep_ ? qos::kLossless : qos::kStateStream,
+        dds::ReaderOptions{lockstep_ ? 4096u : 8u});
+  }
   if (lockstep_ && cfg.lockstep_services_size() > 0) {
     master_ = std::make_unique<dds::LockstepMaster>(
         participant_, std::vector<std::string>(cfg.lockstep_services().begin(), cfg.lockstep_services().end()),
         cfg.lockstep_timeout_s());
   }
-  // Until the navigator speaks: climb to and hover at the take-off altitude (seed 002 §4).
-  NavCommand hover;
-  hover.yaw_ref_rad = geometry::deg_to_rad(cfg.initial().yaw_deg());
-  hover.vertical_mode = VerticalMode::kAltitude;
-  hover.altitude_m = cfg.takeoff_altitude_m();
-  (void)sim_.set_nav_command(hover);
+  if (sim_.quadrotor() != nullptr) {
+    // Until the navigator speaks: climb to and hover at the take-off altitude (seed 002 §4).
+    NavCommand hover;
+    hover.yaw_ref_rad = geometry::deg_to_rad(cfg.initial().yaw_deg());
+    hover.vertical_mode = VerticalMode::kAltitude;
+    hover.altitude_m = cfg.takeoff_altitude_m();
+    (void)sim_.set_nav_command(hover);
+  }
   status_.set_state(msg::SERVICE_READY, lockstep_ ? "lockstep clock master" : "real time");
 }
 
+bool DynamicsNode::publish_head_state() {
+  if (!head_writer_) return true;
+  to_msg(*sim_.head(), head_geometry_, head_msg_);
+  head_msg_.header().stamp_ns(lockstep_ ? sim_.stamp_ns() : time::wall_clock_ns());
+  head_msg_.header().seq(head_seq_++);
+  head_msg_.header().frame_id("world");
+  head_msg_.step(static_cast<uint64_t>(sim_.step_index()));
+  if (!head_writer_->write(head_msg_)) return false;
+  status_.add_out();
+  return true;
+}
+
 bool DynamicsNode::publish_state() {
+  if (sim_.quadrotor() == nullptr) return true;
   to_msg(*sim_.quadrotor(), state_msg_);
   // Lockstep: simulation time. Real time: the wall clock (DESIGN.md section 5).
   state_msg_.header().stamp_ns(lockstep_ ? sim_.stamp_ns() : time::wall_clock_ns());
@@ -159,10 +259,10 @@ void DynamicsNode::publish_new_events(DynamicsSummary& s) {
   }
 }
 
-size_t DynamicsNode::commanders() const {
+size_t DynamicsNode::commanders(const std::string& topic) const {
   size_t n = 0;
   for (const auto& t : monitor_.topics()) {
-    if (t.name != cfg_.command_topic()) continue;
+    if (t.name != topic) continue;
     for (const auto& svc : cfg_.lockstep_services()) {
       for (const auto& p : t.writer_participants) {
         if (dds::LockstepMaster::participant_of(p, svc)) {
@@ -175,23 +275,33 @@ size_t DynamicsNode::commanders() const {
   return n;
 }
 
-std::string DynamicsNode::apply_commands(DynamicsSummary& s) {
+void DynamicsNode::note_outcome(CommandOutcome r, DynamicsSummary& s) {
+  if (r != CommandOutcome::kAccepted && r != CommandOutcome::kClamped) {
+    ++s.rejected;
+    status_.add_input_error();
+  } else {
+    ++s.commands;
+  }
+}
+
+template <class PubSub, class Apply>
+std::string DynamicsNode::take_commands(dds::Reader<PubSub>& reader, const std::string& topic, Apply apply,
+                                        DynamicsSummary& s) {
   // Lockstep: a service's StepDone and its command travel on different topics, in no fixed
   // order; the command of this step must be in before the step is integrated.
-  const size_t want = master_ ? commanders() : 0;
+  const size_t want = master_ ? commanders(topic) : 0;
   size_t for_this_step = 0;
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::nanoseconds(time::s_to_ns(cfg_.lockstep_timeout_s()));
-  msg::NavCommand in;
-  NavCommand cmd;
+  typename PubSub::type in;
   for (;;) {
-    const bool got = for_this_step < want ? command_reader_.take(in, nullptr, std::chrono::milliseconds(100))
-                                          : command_reader_.take(in);
+    const bool got = for_this_step < want ? reader.take(in, nullptr, std::chrono::milliseconds(100))
+                                          : reader.take(in);
     if (!got) {
       if (for_this_step >= want) break;
       if (shutdown_.requested()) return "";
       if (std::chrono::steady_clock::now() > deadline) {
-        return "the command of the step at t = " + std::to_string(time::ns_to_s(sim_.stamp_ns())) +
+        return "the command on '" + topic + "' of the step at t = " + std::to_string(time::ns_to_s(sim_.stamp_ns())) +
                " s did not arrive (" + std::to_string(for_this_step) + " of " + std::to_string(want) +
                " commanding services)";
       }
@@ -199,19 +309,39 @@ std::string DynamicsNode::apply_commands(DynamicsSummary& s) {
     }
     status_.add_in();
     if (in.header().stamp_ns() == sim_.stamp_ns()) ++for_this_step;
-    const CommandOutcome r = from_msg(in, cmd) ? sim_.set_nav_command(cmd) : CommandOutcome::kRejectedInvalid;
-    if (r != CommandOutcome::kAccepted && r != CommandOutcome::kClamped) {
-      ++s.rejected;
-      status_.add_input_error();
-      continue;
-    }
-    ++s.commands;
-    if (!got_command_) {
-      got_command_ = true;
-      ARGUS_INFO("navigator in control");
-    }
+    note_outcome(apply(in), s);
   }
   return "";
+}
+
+std::string DynamicsNode::apply_commands(DynamicsSummary& s) {
+  NavCommand nav;
+  auto why = take_commands(
+      command_reader_, cfg_.command_topic(),
+      [&](const msg::NavCommand& in) {
+        if (!from_msg(in, nav)) return CommandOutcome::kRejectedInvalid;
+        const CommandOutcome r = sim_.set_nav_command(nav);
+        if (!got_command_ && (r == CommandOutcome::kAccepted || r == CommandOutcome::kClamped)) {
+          got_command_ = true;
+          ARGUS_INFO("navigator in control");
+        }
+        return r;
+      },
+      s);
+  if (!why.empty() || !head_reader_) return why;
+  HeadCommand head;
+  return take_commands(
+      *head_reader_, cfg_.head().command_topic(),
+      [&](const msg::HeadCommand& in) {
+        if (!from_msg(in, sim_.head()->state(), head)) return CommandOutcome::kRejectedInvalid;
+        const CommandOutcome r = sim_.set_head_command(head);
+        if (!got_head_command_ && (r == CommandOutcome::kAccepted || r == CommandOutcome::kClamped)) {
+          got_head_command_ = true;
+          ARGUS_INFO("gaze controller in control of the head");
+        }
+        return r;
+      },
+      s);
 }
 
 DynamicsSummary DynamicsNode::run() {
@@ -221,23 +351,31 @@ DynamicsSummary DynamicsNode::run() {
   if (master_) {
     // Ready: every lockstep service READY, and the state writer matched to each of their
     // state readers that discovery shows (state 0 must reach them).
-    const auto readers_matched = [&](const std::set<std::string>&) {
+    const auto lockstep_readers = [&](const std::string& topic) {
       int readers = 0;
       for (const auto& t : monitor_.topics()) {
-        if (t.name != cfg_.state_topic()) continue;
+        if (t.name != topic) continue;
         for (const auto& p : t.reader_participants) {
           for (const auto& svc : cfg_.lockstep_services()) readers += dds::LockstepMaster::participant_of(p, svc) ? 1 : 0;
         }
       }
-      return state_writer_.matched() >= readers;
+      return readers;
+    };
+    const auto readers_matched = [&](const std::set<std::string>&) {
+      if (state_writer_.matched() < lockstep_readers(cfg_.state_topic())) return false;
+      return !head_writer_ || head_writer_->matched() >= lockstep_readers(cfg_.head().state_topic());
     };
     s.failure = master_->wait_ready(stop, readers_matched);
     if (!s.failure.empty()) return s;
   }
   if (cfg_.wait_for_subscribers() > 0) {
     const int want = static_cast<int>(cfg_.wait_for_subscribers());
-    ARGUS_INFO("waiting for " << want << " subscriber(s) on '" << cfg_.state_topic() << "'");
-    while (!stop() && !state_writer_.wait_for_matched(want, std::chrono::milliseconds(100))) {
+    // The vehicle state, or the head state of a head-only simulation.
+    const bool head_only = sim_.quadrotor() == nullptr;
+    ARGUS_INFO("waiting for " << want << " subscriber(s) on '"
+                              << (head_only ? cfg_.head().state_topic() : cfg_.state_topic()) << "'");
+    while (!stop() && !(head_only ? head_writer_->wait_for_matched(want, std::chrono::milliseconds(100))
+                                  : state_writer_.wait_for_matched(want, std::chrono::milliseconds(100)))) {
     }
   }
   status_.set_state(msg::SERVICE_RUNNING, lockstep_ ? "lockstep" : "real time");
@@ -251,7 +389,12 @@ DynamicsSummary DynamicsNode::run() {
       s.failure = "the state of step " + std::to_string(sim_.step_index()) + " could not be published";
       break;
     }
-    ++s.states;
+    if (!publish_head_state()) {
+      s.failure = "the head state of step " + std::to_string(sim_.step_index()) + " could not be published";
+      break;
+    }
+    if (sim_.quadrotor() != nullptr) ++s.states;
+    if (head_writer_) ++s.head_states;
     publish_new_events(s);
     const bool over = (cfg_.stop_on_collision() && sim_.mission_over()) ||
                       (end_step >= 0 && sim_.step_index() >= end_step);
@@ -276,6 +419,7 @@ DynamicsSummary DynamicsNode::run() {
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   (void)state_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   (void)event_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  if (head_writer_) (void)head_writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   status_.set_state(msg::SERVICE_STOPPING, "simulation ended");
   return s;
 }

@@ -3,19 +3,25 @@
 //   - the same run twice gives byte-identical recordings (states and images);
 //   - hovering: the vehicle climbs to and holds the take-off altitude (10 m);
 //   - a stand-in navigator in this test (reads states, commands, reports steps) flies the
-//     vehicle into a facade: the collision ends the mission with an event naming it.
+//     vehicle into a facade: the collision ends the mission with an event naming it;
+//   - the binocular head: argus-dynamics simulates it alone, argus-camera renders both eyes
+//     from every head state, and a stand-in gaze controller here turns it;
+//   - the plaza camera publishes the people and the target with each frame's stamp.
 
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <thread>
 
+#include "argus/msg/headPubSubTypes.h"
 #include "argus/msg/sensorPubSubTypes.h"
 #include "argus/msg/truthPubSubTypes.h"
 #include "argus/msg/vehiclePubSubTypes.h"
+#include "common/convert/geometry.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/reader.hpp"
 #include "common/dds/status_publisher.hpp"
@@ -168,19 +174,28 @@ TEST(Simulation, PlazaCameraPublishesPeopleTruthWithEachFrameStamp) {
   dds::Participant p(po);
   dds::Reader<msg::ImagePubSubType> images(p, topics::kCameraImage, qos::kImageStream, dds::ReaderOptions{64});
   dds::Reader<msg::PeopleTruthPubSubType> truth(p, topics::kTruthPeople, qos::kStateStream, dds::ReaderOptions{64});
+  dds::Reader<msg::TargetTruthPubSubType> target(p, topics::kTruthTarget, qos::kStateStream, dds::ReaderOptions{64});
   Process cam(binary_path("argus-camera"),
               {"--domain", d.str(), "--source", "synthetic:plaza_wide", "--frames", "20", "--rate", "20",
                "--wait-subscribers", "1", "--set", "world_camera.width_px=160", "--set",
-               "world_camera.height_px=120"});
+               "world_camera.height_px=120", "--set", "world.target_id=3"});
   std::set<int64_t> image_stamps;
   std::vector<msg::PeopleTruth> truths;
   msg::Image im;
   msg::PeopleTruth t;
+  msg::TargetTruth tt;
+  std::vector<msg::TargetTruth> targets;
   ASSERT_TRUE(eventually([&] {
     while (images.take(im)) image_stamps.insert(im.header().stamp_ns());
     while (truth.take(t)) truths.push_back(t);
-    return image_stamps.size() >= 20 && truths.size() >= 15;
-  }, 30s)) << image_stamps.size() << " images, " << truths.size() << " truths\n" << cam.err();
+    while (target.take(tt)) targets.push_back(tt);
+    return image_stamps.size() >= 20 && truths.size() >= 15 && targets.size() >= 15;
+  }, 30s)) << image_stamps.size() << " images, " << truths.size() << " truths, " << targets.size() << " targets\n"
+           << cam.err();
+  for (const auto& m : targets) {
+    EXPECT_EQ(m.id(), 3u);
+    EXPECT_EQ(image_stamps.count(m.header().stamp_ns()), 1u) << "a target truth without its frame";
+  }
   EXPECT_EQ(cam.wait(20s), 0) << cam.err();
   for (const auto& m : truths) {
     EXPECT_EQ(image_stamps.count(m.header().stamp_ns()), 1u) << "a truth without its frame";
@@ -197,6 +212,85 @@ TEST(Simulation, PlazaCameraPublishesPeopleTruthWithEachFrameStamp) {
   EXPECT_NE(truths.front().people()[0].position_m().x(), truths.back().people()[0].position_m().x());
 }
 
+TEST(Simulation, StereoHeadEyesAreRenderedFromEveryHeadStateAndFollowItsCommands) {
+  // argus-dynamics with the head alone (on a 3 m pole at the plaza's south edge, facing north),
+  // argus-camera rendering both eyes; this test is the gaze controller: every head state it
+  // answers with a position command (pan 20 deg left, tilt 10 deg down, verged on 8 m, zoom
+  // 25 mm) and its StepDone. Both are lockstep services of the dynamics' clock.
+  DomainLease d;
+  dds::ParticipantOptions po;
+  po.domain_id = d.id();
+  po.name = "gaze";
+  dds::Participant p(po);
+  dds::StatusPublisher status(p, "gaze", 0.2);
+  dds::Reader<msg::HeadStatePubSubType> heads(p, topics::kHeadState, qos::kLossless, dds::ReaderOptions{4096});
+  dds::Reader<msg::ImagePubSubType> left(p, "head/left/image", qos::kLossless, dds::ReaderOptions{4096});
+  dds::Reader<msg::ImagePubSubType> right(p, "head/right/image", qos::kLossless, dds::ReaderOptions{4096});
+  dds::Reader<msg::CameraInfoPubSubType> right_info(p, "head/right/camera_info", qos::kLossless,
+                                                    dds::ReaderOptions{4096});
+  dds::Writer<msg::HeadCommandPubSubType> commands(p, topics::kHeadCommand, qos::kLossless);
+  dds::StepReporter steps(p, "gaze", true);
+  status.set_state(msg::SERVICE_READY, "test gaze controller");
+  Process cam(binary_path("argus-camera"),
+              {"--domain", d.str(), "--set", "name=eyes", "--source", "synthetic:stereo_head", "--set",
+               "dds.time_mode=LOCKSTEP", "--set", "qos_profile=lossless", "--set", "image_topic=head/left/image",
+               "--set", "world_camera.width_px=160", "--set", "world_camera.height_px=120", "--wait-subscribers",
+               "1"});
+  Process dyn(binary_path("argus-dynamics"),
+              {"--domain", d.str(), "--duration", "2", "--set", "dds.time_mode=LOCKSTEP", "--lockstep", "eyes",
+               "--lockstep", "gaze", "--set", "quadrotor=false", "--set", "head.y_m=-14", "--set", "head.z_m=3",
+               "--set", "head.yaw_deg=90", "--set", "world.scene=PLAZA"});
+  msg::HeadCommand cmd;
+  cmd.mode(msg::JOINT_POSITION);
+  cmd.pan(20 * M_PI / 180);
+  cmd.tilt(-10 * M_PI / 180);
+  cmd.vergence_left(std::atan2(0.1397, 8.0));
+  cmd.vergence_right(std::atan2(0.1397, 8.0));
+  cmd.zoom_mm(25.0);
+  cmd.focus_m(NAN);     // leave as is
+  cmd.aperture_f(NAN);
+  std::vector<msg::HeadState> states;
+  msg::HeadState h;
+  const auto deadline = std::chrono::steady_clock::now() + 90s;
+  while (dyn.running() && std::chrono::steady_clock::now() < deadline) {
+    if (!heads.take(h, nullptr, 100ms)) continue;
+    states.push_back(h);
+    cmd.header().stamp_ns(h.header().stamp_ns());
+    ASSERT_TRUE(commands.write(cmd));
+    steps.done(h.header().stamp_ns(), 1);
+  }
+  ASSERT_EQ(dyn.wait(30s), 0) << dyn.err() << "\ncamera:\n" << cam.err();
+  EXPECT_NE(dyn.out().find("51 head states"), std::string::npos) << dyn.out();  // 2 s at 25 Hz + t = 0
+  cam.signal(SIGINT);
+  EXPECT_EQ(cam.wait(20s), 0) << cam.err();
+  ASSERT_EQ(states.size(), 51u);
+  // The head got there within the limits of its joints (180 deg/s: well inside 2 s).
+  EXPECT_NEAR(states.back().pan_rad(), 20 * M_PI / 180, 1e-6);
+  EXPECT_NEAR(states.back().tilt_rad(), -10 * M_PI / 180, 1e-6);
+  EXPECT_NEAR(states.back().zoom_mm(), 25.0, 0.01);
+  // The eye poses follow the joints: the left eye looks 20 deg left of north, 10 deg down.
+  const Eigen::Vector3d axis = convert::from_msg(states.back().T_world_left_camera()).linear().col(2);
+  EXPECT_LT(axis.z(), -0.1);
+  EXPECT_LT(axis.x(), -0.2);
+  // One left and one right image per head state, with its stamp; the eyes see differently.
+  std::map<int64_t, std::vector<uint8_t>> l, r;
+  msg::Image im;
+  while (left.take(im, nullptr, 200ms)) l[im.header().stamp_ns()] = im.data();
+  while (right.take(im, nullptr, 200ms)) r[im.header().stamp_ns()] = im.data();
+  ASSERT_EQ(l.size(), 51u);
+  ASSERT_EQ(r.size(), 51u);
+  for (const auto& s : states) {
+    ASSERT_EQ(l.count(s.header().stamp_ns()), 1u);
+    ASSERT_EQ(r.count(s.header().stamp_ns()), 1u);
+  }
+  EXPECT_NE(l.rbegin()->second, r.rbegin()->second);
+  EXPECT_NE(l.begin()->second, l.rbegin()->second);  // the head turned
+  // The focal length follows the zoom: 25 mm on an 8.8 mm wide sensor, 160 px wide.
+  msg::CameraInfo info, last;
+  while (right_info.take(info, nullptr, 200ms)) last = info;
+  EXPECT_NEAR(last.fx_px(), 25.0 * 160 / 8.8, 0.1);
+}
+
 TEST(Simulation, BadDynamicsConfigIsAUsageError) {
   Process dyn(binary_path("argus-dynamics"), {"--set", "state_rate_hz=7"});
   EXPECT_EQ(dyn.wait(30s), 2);
@@ -204,6 +298,12 @@ TEST(Simulation, BadDynamicsConfigIsAUsageError) {
   Process dyn2(binary_path("argus-dynamics"), {"--lockstep", "camera"});
   EXPECT_EQ(dyn2.wait(30s), 2);
   EXPECT_NE(dyn2.err().find("LOCKSTEP"), std::string::npos) << dyn2.err();
+  Process dyn3(binary_path("argus-dynamics"), {"--set", "quadrotor=false"});
+  EXPECT_EQ(dyn3.wait(30s), 2);
+  EXPECT_NE(dyn3.err().find("nothing to simulate"), std::string::npos) << dyn3.err();
+  Process dyn4(binary_path("argus-dynamics"), {"--set", "head.initial_tilt_deg=80"});
+  EXPECT_EQ(dyn4.wait(30s), 2);
+  EXPECT_NE(dyn4.err().find("outside the head's joint limits"), std::string::npos) << dyn4.err();
 }
 
 }  // namespace

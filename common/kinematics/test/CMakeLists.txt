@@ -4,6 +4,7 @@ argus_add_gtest(NAME kinematics_test
     stereo_test.cpp
     tolerance_test.cpp
     triclops_test.cpp
+    pan_tilt_head_test.cpp
   LIBS argus_kinematics argus_kinematics_config
   LABELS unit)
 # The TRICLOPS tests read the deploy configs of the source tree.

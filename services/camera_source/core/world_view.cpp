@@ -10,7 +10,12 @@ WorldView::WorldView(const WorldViewParams& params)
 
 bool WorldView::render(const Eigen::Isometry3d& T_world_ref, double t_s, cv::Mat& bgr,
                        std::string* error) {
-  const world::Status st = renderer_->render(T_world_camera(T_world_ref), camera_, t_s, bgr);
+  return render_camera(T_world_camera(T_world_ref), camera_, t_s, bgr, error);
+}
+
+bool WorldView::render_camera(const Eigen::Isometry3d& T_world_camera, const world::PinholeCamera& camera,
+                              double t_s, cv::Mat& bgr, std::string* error) {
+  const world::Status st = renderer_->render(T_world_camera, camera, t_s, bgr);
   if (st == world::Status::kOk) return true;
   if (error != nullptr) *error = "cannot render: " + std::string(world::to_string(st));
   return false;

@@ -35,6 +35,10 @@ class WorldView {
   /// Renders into `bgr`; false (and `error` set) for a pose or time that cannot be rendered
   /// (NaN, not a rotation), leaving `bgr` as it was.
   bool render(const Eigen::Isometry3d& T_world_ref, double t_s, cv::Mat& bgr, std::string* error);
+  /// As render(), from a camera pose given in the world and other intrinsics (an eye of the
+  /// head, whose pose and zoom change every frame).
+  bool render_camera(const Eigen::Isometry3d& T_world_camera, const world::PinholeCamera& camera, double t_s,
+                     cv::Mat& bgr, std::string* error);
   [[nodiscard]] const world::PinholeCamera& camera() const { return camera_; }
   [[nodiscard]] const world::World& world() const { return *world_; }
 

@@ -51,8 +51,8 @@ std::unique_ptr<FrameSource> open_source(const SourceSpec& spec, const SourcePar
       if (spec.argument == "plaza_wide") {
         return std::make_unique<FixedWorldSource>(params.world_view, params.rate_hz, spec.argument);
       }
-      if (spec.argument == "city_forward") {
-        throw usage_error("synthetic:city_forward renders one frame per vehicle state: it is not "
+      if (spec.argument == "city_forward" || spec.argument == "stereo_head") {
+        throw usage_error("synthetic:" + spec.argument + " renders one frame per vehicle or head state: it is not "
                           "a frame source (the camera node drives it)");
       }
       break;

@@ -32,11 +32,17 @@ struct SourceParams {
                                                        const SourceParams& params);
 
 /// Synthetic scenes this build knows.
-inline constexpr const char* kSyntheticScenes[] = {"moving_texture", "plaza_wide", "city_forward"};
+inline constexpr const char* kSyntheticScenes[] = {"moving_texture", "plaza_wide", "city_forward",
+                                                   "stereo_head"};
 
-/// Scenes rendered from a vehicle state (the node drives them, not a FrameSource).
+/// Scenes rendered from a head state: the two eyes of the binocular head.
+[[nodiscard]] inline bool is_head_driven(const SourceSpec& s) {
+  return s.kind == SourceSpec::Kind::kSynthetic && s.argument == "stereo_head";
+}
+
+/// Scenes rendered from a vehicle or head state (the node drives them, not a FrameSource).
 [[nodiscard]] inline bool is_state_driven(const SourceSpec& s) {
-  return s.kind == SourceSpec::Kind::kSynthetic && s.argument == "city_forward";
+  return (s.kind == SourceSpec::Kind::kSynthetic && s.argument == "city_forward") || is_head_driven(s);
 }
 
 }  // namespace argus::camera

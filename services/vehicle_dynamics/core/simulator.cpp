@@ -12,7 +12,10 @@ Simulator::Simulator(const SimulatorParams& params, std::shared_ptr<const Collis
   if (params_.dt_ns <= 0) throw usage_error("SimulatorParams.dt_ns: must be > 0");
   if (params_.start_stamp_ns < 0) throw usage_error("SimulatorParams.start_stamp_ns: must be >= 0");
   if (params_.quadrotor) quad_.emplace(*params_.quadrotor, std::move(world));
-  if (params_.head) head_.emplace(*params_.head);
+  if (params_.head) {
+    if (params_.head_initial) head_.emplace(*params_.head, *params_.head_initial);
+    else head_.emplace(*params_.head);
+  }
 }
 
 CommandOutcome Simulator::set_nav_command(const NavCommand& cmd) {

@@ -31,6 +31,7 @@ struct SimulatorParams {
   int64_t start_stamp_ns = 0;   ///< simulation time of step 0 [ns]
   std::optional<QuadrotorSimParams> quadrotor;  ///< absent = no quadrotor
   std::optional<HeadParams> head;               ///< absent = no head
+  std::optional<HeadState> head_initial;        ///< absent = the plant's default (joints at 0)
 };
 
 class Simulator {
