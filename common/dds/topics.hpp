@@ -14,6 +14,10 @@ inline constexpr const char* kMissionEvent = "vehicle/mission_event";   // argus
 // head.idl
 inline constexpr const char* kHeadState = "head/state";                 // argus::msg::HeadState
 inline constexpr const char* kHeadCommand = "head/command";             // argus::msg::HeadCommand
+inline constexpr const char* kHeadLeftImage = "head/left/image";        // argus::msg::Image
+inline constexpr const char* kHeadRightImage = "head/right/image";      // argus::msg::Image
+// navigation.idl
+inline constexpr const char* kNavDiagnostics = "nav/diagnostics";       // argus::msg::NavDiagnostics
 // truth.idl (synthetic world ground truth)
 inline constexpr const char* kTruthPeople = "truth/people";             // argus::msg::PeopleTruth
 inline constexpr const char* kTruthTarget = "truth/target";             // argus::msg::TargetTruth
@@ -34,6 +38,7 @@ inline constexpr const char* kNavCommand = "argus::msg::NavCommand";
 inline constexpr const char* kMissionEvent = "argus::msg::MissionEvent";
 inline constexpr const char* kHeadState = "argus::msg::HeadState";
 inline constexpr const char* kHeadCommand = "argus::msg::HeadCommand";
+inline constexpr const char* kNavDiagnostics = "argus::msg::NavDiagnostics";
 inline constexpr const char* kPeopleTruth = "argus::msg::PeopleTruth";
 inline constexpr const char* kTargetTruth = "argus::msg::TargetTruth";
 inline constexpr const char* kServiceStatus = "argus::msg::ServiceStatus";

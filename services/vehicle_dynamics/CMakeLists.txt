@@ -14,9 +14,15 @@ target_include_directories(dynamics_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(dynamics_core PUBLIC argus_core Eigen3::Eigen)
 argus_warnings(dynamics_core)
 
+# The synthetic world (common/world) as the collision world of the core. No DDS: the
+# navigator's in-process closed loop uses it too.
+add_library(dynamics_world STATIC world_collision.cpp)
+target_link_libraries(dynamics_world PUBLIC dynamics_core argus_world)
+argus_warnings(dynamics_world)
+
 # The DDS node and argus-dynamics.
-add_library(dynamics_node STATIC node.cpp world_collision.cpp)
-target_link_libraries(dynamics_node PUBLIC dynamics_core argus_kinematics argus_world argus_app argus_dds argus_convert argus_config)
+add_library(dynamics_node STATIC node.cpp)
+target_link_libraries(dynamics_node PUBLIC dynamics_world argus_kinematics argus_app argus_dds argus_convert argus_config)
 argus_warnings(dynamics_node)
 
 add_executable(argus-dynamics main.cpp)

@@ -235,6 +235,8 @@ void DynamicsNode::publish_new_events(DynamicsSummary& s) {
   const auto& events = sim_.events();
   for (; events_published_ < events.size(); ++events_published_) {
     const VehicleEvent& e = events[events_published_];
+    if (e.kind == EventKind::kTakeOff) took_off_ = true;
+    if (e.kind == EventKind::kLanded && took_off_) landed_after_flight_ = true;
     msg::MissionEvent m;
     m.header().stamp_ns(lockstep_ ? e.stamp_ns : time::wall_clock_ns());
     m.header().seq(event_seq_++);
@@ -397,6 +399,7 @@ DynamicsSummary DynamicsNode::run() {
     if (head_writer_) ++s.head_states;
     publish_new_events(s);
     const bool over = (cfg_.stop_on_collision() && sim_.mission_over()) ||
+                      (cfg_.stop_on_landing() && landed_after_flight_) ||
                       (end_step >= 0 && sim_.step_index() >= end_step);
     if (master_) {
       if (auto why = master_->wait_for_stamp(lockstep_ ? sim_.stamp_ns() : 0, stop); !why.empty()) {

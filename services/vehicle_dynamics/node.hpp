@@ -93,6 +93,8 @@ class DynamicsNode {
   uint64_t state_seq_ = 0, event_seq_ = 0;
   size_t events_published_ = 0;
   bool got_command_ = false;
+  bool took_off_ = false;
+  bool landed_after_flight_ = false;
   bool got_head_command_ = false;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
-// The synthetic world's static boxes (buildings, walls, pillars, parked cars) as the
-// quadrotor's collision world: the one place where common/world meets the dynamics core.
-// Movers (people, the course's crossing object) are not obstacles for the vehicle here.
+// The synthetic world as the quadrotor's collision world: the one place where common/world
+// meets the dynamics core. Static boxes (buildings, walls, pillars, parked cars) and the
+// movers (people, the obstacle course's crossing object) at the time of the query: flying
+// into a walker or the moving object is a collision like flying into a facade.
 
 #include <memory>
 

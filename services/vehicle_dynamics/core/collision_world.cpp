@@ -22,7 +22,7 @@ BoxWorld::BoxWorld(double ground_height_m, std::vector<Box> boxes)
 
 double BoxWorld::ground_height_m(double /*x_m*/, double /*y_m*/) const { return ground_m_; }
 
-std::optional<ObstacleHit> BoxWorld::obstacle_at(const Eigen::Vector3d& p) const {
+std::optional<ObstacleHit> BoxWorld::obstacle_at(const Eigen::Vector3d& p, double /*t_s*/) const {
   for (std::size_t i = 0; i < boxes_.size(); ++i) {
     const Box& b = boxes_[i];
     if ((p.array() >= b.min_m.array()).all() && (p.array() <= b.max_m.array()).all()) {

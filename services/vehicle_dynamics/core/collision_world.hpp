@@ -7,8 +7,9 @@
 //  - World frame: x, y horizontal, z up, metres (the quadrotor model's frame).
 //  - ground_height_m(x, y): the terrain elevation under (x, y). The vehicle rests on it;
 //    touching it too fast is a crash ("ground").
-//  - obstacle_at(p): the solid that contains p (buildings, facades, poles...), ground
-//    excluded; std::nullopt in free space. Points on a surface count as inside.
+//  - obstacle_at(p, t): the solid that contains p at simulation time t [s] (buildings,
+//    facades, poles, and objects that move), ground excluded; std::nullopt in free space.
+//    Points on a surface count as inside.
 //  - Both must be deterministic and side-effect free (they are called several times per
 //    step, from one thread).
 //
@@ -34,13 +35,13 @@ class CollisionWorld {
   virtual ~CollisionWorld() = default;
   /// Terrain elevation z [m] under the horizontal position (x, y) [m].
   [[nodiscard]] virtual double ground_height_m(double x_m, double y_m) const = 0;
-  /// The obstacle containing p_world [m], ground excluded.
-  [[nodiscard]] virtual std::optional<ObstacleHit> obstacle_at(
-      const Eigen::Vector3d& p_world) const = 0;
+  /// The obstacle containing p_world [m] at time t_s [s], ground excluded.
+  [[nodiscard]] virtual std::optional<ObstacleHit> obstacle_at(const Eigen::Vector3d& p_world,
+                                                               double t_s = 0.0) const = 0;
   /// Convenience: true if p_world is inside an obstacle or below the ground.
-  [[nodiscard]] bool occupied(const Eigen::Vector3d& p_world) const {
+  [[nodiscard]] bool occupied(const Eigen::Vector3d& p_world, double t_s = 0.0) const {
     return p_world.z() < ground_height_m(p_world.x(), p_world.y()) ||
-           obstacle_at(p_world).has_value();
+           obstacle_at(p_world, t_s).has_value();
   }
 };
 
@@ -58,9 +59,9 @@ class BoxWorld final : public CollisionWorld {
   explicit BoxWorld(double ground_height_m = 0.0, std::vector<Box> boxes = {});
 
   [[nodiscard]] double ground_height_m(double x_m, double y_m) const override;
-  /// First box (lowest index) containing p.
-  [[nodiscard]] std::optional<ObstacleHit> obstacle_at(
-      const Eigen::Vector3d& p_world) const override;
+  /// First box (lowest index) containing p (static boxes: any time).
+  [[nodiscard]] std::optional<ObstacleHit> obstacle_at(const Eigen::Vector3d& p_world,
+                                                       double t_s = 0.0) const override;
 
   [[nodiscard]] const std::vector<Box>& boxes() const { return boxes_; }
 

@@ -7,6 +7,7 @@
 
 #include "common/core/error.hpp"
 #include "common/core/geometry.hpp"
+#include "common/core/time.hpp"
 #include "services/vehicle_dynamics/core/param_checks.hpp"
 
 namespace argus::dynamics {
@@ -99,7 +100,7 @@ VehicleEvent QuadrotorSim::crash(EventKind kind, const Eigen::Vector3d& velocity
   return e;
 }
 
-std::optional<VehicleEvent> QuadrotorSim::check_collision(const Eigen::Vector3d& velocity) {
+std::optional<VehicleEvent> QuadrotorSim::check_collision(const Eigen::Vector3d& velocity, double t_s) {
   const QuadrotorState& s = model_.state();
   const double l = params_.vehicle.arm_length_m;
   const Eigen::Matrix3d r =
@@ -110,7 +111,7 @@ std::optional<VehicleEvent> QuadrotorSim::check_collision(const Eigen::Vector3d&
       s.position_m, s.position_m + l * r.col(0), s.position_m - l * r.col(1),
       s.position_m - l * r.col(0), s.position_m + l * r.col(1)};
   for (const Eigen::Vector3d& p : points) {
-    if (auto hit = world_->obstacle_at(p)) {
+    if (auto hit = world_->obstacle_at(p, t_s)) {
       return crash(EventKind::kCollision, velocity, p, hit->name, hit->id);
     }
   }
@@ -204,7 +205,7 @@ std::optional<VehicleEvent> QuadrotorSim::step(double dt_s, int64_t step_after,
   if (world_ == nullptr) return label(event);
 
   const Eigen::Vector3d velocity = model_.state().velocity_mps;
-  if (auto hit = check_collision(velocity)) return label(hit);
+  if (auto hit = check_collision(velocity, time::ns_to_s(stamp_after_ns))) return label(hit);
   if (auto ground = handle_ground(velocity, dt_s)) return label(ground);
   return label(event);
 }

@@ -116,7 +116,7 @@ class QuadrotorSim {
   [[nodiscard]] uint64_t numeric_fault_count() const { return numeric_faults_; }
 
  private:
-  std::optional<VehicleEvent> check_collision(const Eigen::Vector3d& velocity_before);
+  std::optional<VehicleEvent> check_collision(const Eigen::Vector3d& velocity_before, double t_s);
   std::optional<VehicleEvent> handle_ground(const Eigen::Vector3d& velocity_before, double dt_s);
   VehicleEvent crash(EventKind kind, const Eigen::Vector3d& velocity,
                      const Eigen::Vector3d& contact, std::string object, int id);

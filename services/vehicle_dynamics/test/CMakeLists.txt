@@ -6,3 +6,9 @@ argus_add_gtest(NAME dynamics_test
     simulator_test.cpp
   LIBS dynamics_core
   LABELS unit)
+
+# The world adapter (common/world → collision world), movers included.
+argus_add_gtest(NAME dynamics_world_test
+  SOURCES world_collision_test.cpp
+  LIBS dynamics_world
+  LABELS unit)
