@@ -25,4 +25,7 @@ Command add_flow(CLI::App& app);
 /// argus kinematics tolerance --head HEAD.pbtxt --plans PLANS.pbtxt [--csv] [--plot F.png]
 Command add_kinematics(CLI::App& app);
 
+/// argus report mission RECORDING [-o PICTURE.png] [--world WORLD.pbtxt]
+Command add_report(CLI::App& app);
+
 }  // namespace argus::cli

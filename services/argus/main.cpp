@@ -4,6 +4,7 @@
 //   argus topic list | echo T | hz T          look at a running system
 //   argus flow A.png B.png --out F.flo        optical flow between two frames
 //   argus kinematics tolerance --head H --plans P   tolerance plans of a stereo head
+//   argus report mission RUN.mcap -o MAP.png  what a recorded UAV mission did, as a picture
 //   argus --help                              every subcommand
 
 #include <iostream>
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   commands.emplace_back(flow, argus::cli::add_flow(*flow));
   auto* kinematics = app.add_subcommand("kinematics", "Kinematic tolerance analysis of a stereo head (seed 000)");
   commands.emplace_back(kinematics, argus::cli::add_kinematics(*kinematics));
+  auto* report = app.add_subcommand("report", "Summaries and pictures of recorded runs: mission");
+  commands.emplace_back(report, argus::cli::add_report(*report));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

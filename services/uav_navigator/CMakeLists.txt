@@ -9,6 +9,12 @@ add_subdirectory(core/flow_junction)
 add_subdirectory(core/egomotion_sensors)
 add_subdirectory(offline)
 
+# What a recorded mission did: summary and map picture (`argus report mission`). No DDS.
+add_library(nav_report STATIC report/mission_report.cpp)
+target_include_directories(nav_report PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(nav_report PUBLIC argus_world opencv_imgproc)
+argus_warnings(nav_report)
+
 # The DDS node and argus-nav.
 add_library(nav_node STATIC node.cpp)
 target_include_directories(nav_node PUBLIC ${CMAKE_SOURCE_DIR})

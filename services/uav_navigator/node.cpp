@@ -407,7 +407,17 @@ NavSummary NavNode::run() {
         camera_ = c;
       }
     }
-    if (image_reader_.take(image, nullptr, std::chrono::milliseconds(20))) {
+    // Wait on what the oldest frame lacks: a new frame, or the state of the frame waiting
+    // (the two topics arrive in either order).
+    const bool waiting_for_state =
+        !pending_.empty() && states_.find(pending_.front().header().stamp_ns()) == states_.end();
+    if (waiting_for_state) {
+      if (state_reader_.take(state, nullptr, std::chrono::milliseconds(20))) {
+        states_[state.header().stamp_ns()] = state;
+        status_.add_in();
+      }
+    }
+    while (image_reader_.take(image, nullptr, std::chrono::milliseconds(pending_.empty() ? 20 : 0))) {
       status_.add_in();
       pending_.push_back(image);
       if (!running) {

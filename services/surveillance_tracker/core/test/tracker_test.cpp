@@ -1,0 +1,165 @@
+// Life cycle, ids, gating and global assignment of the α-β multi-target tracker on blobs
+// given directly (no images).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "common/core/error.hpp"
+#include "services/surveillance_tracker/core/tracker.hpp"
+
+namespace argus::surveillance {
+namespace {
+
+constexpr int64_t kPeriodNs = 100'000'000;  // 10 Hz
+
+vision::Blob blob(double cx, double cy, int w = 10, int h = 30) {
+  vision::Blob b;
+  b.area_px = w * h;
+  b.centroid_px = {cx, cy};
+  b.bounding_box = {static_cast<int>(cx) - w / 2, static_cast<int>(cy) - h / 2, w, h};
+  b.bottom_px = {cx, cy + h / 2.0};
+  return b;
+}
+
+TrackerParams test_params() {
+  TrackerParams p;
+  p.confirm_hits = 3;
+  p.tentative_max_misses = 2;
+  p.lost_after_misses = 3;
+  p.delete_after_misses = 6;
+  p.gate_px = 40;
+  return p;
+}
+
+struct Harness {
+  explicit Harness(const TrackerParams& p = test_params()) : tracker(p, nullptr) {}
+  const std::vector<Track>& step(const std::vector<vision::Blob>& blobs) {
+    tracker.update(blobs, stamp, tracks, counters);
+    stamp += kPeriodNs;
+    return tracks;
+  }
+  MultiTargetTracker tracker;
+  std::vector<Track> tracks;
+  Counters counters;
+  int64_t stamp = 0;
+};
+
+TEST(Tracker, TentativeThenConfirmedAfterNHits) {
+  Harness h;
+  for (int k = 0; k < 2; ++k) {
+    const auto& t = h.step({blob(100 + k, 100)});
+    ASSERT_EQ(t.size(), 1u);
+    EXPECT_EQ(t[0].state, TrackState::kTentative);
+    EXPECT_EQ(t[0].id, 1u);
+  }
+  const auto& t = h.step({blob(102, 100)});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].state, TrackState::kConfirmed);
+  EXPECT_EQ(t[0].hits, 3u);
+  EXPECT_EQ(t[0].id, 1u);
+}
+
+TEST(Tracker, VelocityConvergesOnConstantVelocity) {
+  Harness h;
+  for (int k = 0; k < 40; ++k) h.step({blob(100 + 3.0 * k, 200 - 1.0 * k)});  // 30, -10 px/s
+  ASSERT_EQ(h.tracks.size(), 1u);
+  EXPECT_NEAR(h.tracks[0].velocity_px_per_s.x(), 30.0, 0.5);
+  EXPECT_NEAR(h.tracks[0].velocity_px_per_s.y(), -10.0, 0.5);
+  EXPECT_NEAR(h.tracks[0].centroid_px.x(), 100 + 3.0 * 39, 0.5);
+}
+
+TEST(Tracker, ConfirmedBecomesLostAfterMMissesThenIsDeleted) {
+  Harness h;
+  for (int k = 0; k < 20; ++k) h.step({blob(100 + 2.0 * k, 100)});
+  ASSERT_EQ(h.tracks[0].state, TrackState::kConfirmed);
+  for (int miss = 1; miss <= 5; ++miss) {
+    const auto& t = h.step({});
+    ASSERT_EQ(t.size(), 1u) << "miss " << miss;
+    EXPECT_EQ(t[0].misses, static_cast<uint32_t>(miss));
+    EXPECT_EQ(t[0].state, miss < 3 ? TrackState::kConfirmed : TrackState::kLost) << "miss " << miss;
+    EXPECT_EQ(t[0].blob_index, -1);
+  }
+  // Coasting keeps the velocity: 20 px/s for 0.5 s more after x = 138.
+  EXPECT_NEAR(h.tracks[0].centroid_px.x(), 148.0, 1.5);
+  EXPECT_TRUE(h.step({}).empty());  // 6th miss: deleted
+  EXPECT_EQ(h.counters.tracks_deleted, 1u);
+}
+
+TEST(Tracker, LostTrackReacquiredKeepsItsId) {
+  Harness h;
+  for (int k = 0; k < 5; ++k) h.step({blob(100 + 2.0 * k, 100)});
+  for (int k = 0; k < 4; ++k) h.step({});
+  ASSERT_EQ(h.tracks[0].state, TrackState::kLost);
+  const auto& t = h.step({blob(118, 100)});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].id, 1u);
+  EXPECT_EQ(t[0].state, TrackState::kConfirmed);
+  EXPECT_EQ(t[0].misses, 0u);
+}
+
+TEST(Tracker, SpuriousBlobDiesTentativeAndIdsAreNeverReused) {
+  Harness h;
+  h.step({blob(50, 50)});
+  h.step({});
+  EXPECT_TRUE(h.step({}).empty());  // tentative, 2 misses: gone
+  const auto& t = h.step({blob(50, 50)});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].id, 2u);
+}
+
+TEST(Tracker, AssignmentIsGlobalNotGreedy) {
+  // Two still, confirmed tracks at x = 100 (id 1) and 130 (id 2). Blobs at 110 and 80:
+  // greedy in track order gives 1→110 (10) and 2→80 (50); the global optimum is 1→80 (20)
+  // and 2→110 (20).
+  TrackerParams p = test_params();
+  p.gate_px = 60;
+  p.suppress_fragment_births = false;
+  Harness h(p);
+  for (int k = 0; k < 4; ++k) h.step({blob(100, 100), blob(130, 100)});
+  ASSERT_EQ(h.tracks.size(), 2u);
+  const auto& t = h.step({blob(110, 100), blob(80, 100)});
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].id, 1u);
+  EXPECT_EQ(t[0].blob_index, 1);  // the blob at 80
+  EXPECT_EQ(t[1].blob_index, 0);  // the blob at 110
+}
+
+TEST(Tracker, BlobOutsideTheGateStartsANewTrack) {
+  Harness h;
+  for (int k = 0; k < 4; ++k) h.step({blob(100, 100)});
+  const auto& t = h.step({blob(300, 100)});
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].id, 1u);
+  EXPECT_EQ(t[0].misses, 1u);
+  EXPECT_EQ(t[1].id, 2u);
+  EXPECT_EQ(t[1].state, TrackState::kTentative);
+}
+
+TEST(Tracker, FragmentInsideAConfirmedTargetStartsNoTrack) {
+  Harness h;
+  for (int k = 0; k < 4; ++k) h.step({blob(100, 100, 20, 60)});
+  // The target splits: its body is matched, a small part (its head) is left over inside its box.
+  const auto& t = h.step({blob(100, 105, 20, 50), blob(101, 84, 6, 6)});
+  EXPECT_EQ(t.size(), 1u);
+}
+
+TEST(Tracker, NonIncreasingStampIsCountedAndPredictsNothing) {
+  Harness h;
+  for (int k = 0; k < 10; ++k) h.step({blob(100 + 2.0 * k, 100)});
+  h.stamp -= kPeriodNs;  // the same stamp again
+  h.step({});
+  EXPECT_EQ(h.counters.non_increasing_stamps, 1u);
+  EXPECT_NEAR(h.tracks[0].centroid_px.x(), 118.0, 0.5);
+}
+
+TEST(Tracker, RejectsBadParams) {
+  TrackerParams p = test_params();
+  p.delete_after_misses = 1;  // below lost_after_misses
+  EXPECT_THROW(MultiTargetTracker(p, nullptr), Error);
+  p = test_params();
+  p.image_filter.alpha = 3.0;
+  EXPECT_THROW(MultiTargetTracker(p, nullptr), Error);
+}
+
+}  // namespace
+}  // namespace argus::surveillance
