@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # The quick start: set up, build, and run the demo or the tests.
 #
-#   deploy/run.sh demo    the UAV scenario: simulated quadrotor, rendered camera, recording
+#   deploy/run.sh demo    the UAV mission: take off, fly through the city on optical flow, land
+#                         at the goal; prints the summary and where the recording and picture are
 #   deploy/run.sh test    every unit and integration test (what CI runs)
 #   deploy/run.sh build   set up and build only
-#
+# Arguments after `demo` go to argus launch, e.g. --arg nav=--goal-name=wide_straight.
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo),
-# ARGUS_SANITIZE (e.g. address,undefined), ARGUS_DOMAIN (demo domain; the manifest says 43).
+# ARGUS_SANITIZE (e.g. address,undefined), ARGUS_DOMAIN (demo domain; the manifest says 44).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 cmd="${1:-}"
+shift || true
 
 usage() {
-  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 }
 
@@ -51,12 +53,25 @@ case "$cmd" in
     ;;
   demo)
     setup_and_build
-    # The UAV scenario (deploy/uav/launch.pbtxt): argus-dynamics flies the quadrotor in the
-    # synthetic city in lockstep, argus-camera renders its forward camera, argus-image-probe
-    # prints what arrives, argus-record keeps it all; logs and uav.mcap go to
-    # $build/runs/uav-<time>/.
-    exec "$build/bin/argus" launch "$here/uav/launch.pbtxt" --run-root "$build/runs" \
-      ${ARGUS_DOMAIN:+--domain "$ARGUS_DOMAIN"}
+    # The uav_mission scenario (deploy/uav_mission/launch.pbtxt): argus-dynamics flies the
+    # quadrotor in the synthetic city in lockstep, argus-camera renders its forward camera,
+    # argus-nav steers on optical flow alone (seed 002), argus-record keeps the run. Then the
+    # report: summary and the path over the city map.
+    runs="$build/runs"
+    mkdir -p "$runs"
+    "$build/bin/argus" launch "$here/uav_mission/launch.pbtxt" --run-root "$runs" \
+      ${ARGUS_DOMAIN:+--domain "$ARGUS_DOMAIN"} "$@"
+    # Run folders are named uav_mission-<date>-<time>: the last in order is this run's.
+    run="$(ls -1d "$runs"/uav_mission-* 2>/dev/null | sort | tail -1 || true)"
+    if [ -z "$run" ] || [ ! -f "$run/uav_mission.mcap" ]; then
+      echo "demo: no recording found under $runs" >&2
+      exit 1
+    fi
+    echo
+    "$build/bin/argus" report mission "$run/uav_mission.mcap" -o "$run/mission.png"
+    echo "recording: $run/uav_mission.mcap"
+    echo "picture:   $run/mission.png"
+    echo "logs:      $run/"
     ;;
   *)
     usage

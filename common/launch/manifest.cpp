@@ -1,5 +1,7 @@
 #include "common/launch/manifest.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -133,6 +135,17 @@ LaunchPlan load_plan(const std::string& manifest_path, const LaunchOverrides& ov
       cfg.check(dep != m.process(i).name(), "process[" + std::to_string(i) + "].after",
                 "a process cannot wait for itself");
     }
+  }
+  for (const std::string& a : overrides.process_args) {
+    const auto eq = a.find('=');
+    const std::string name = eq == std::string::npos ? std::string() : a.substr(0, eq);
+    auto it = std::find_if(plan.processes.begin(), plan.processes.end(), [&](const ProcessPlan& p) { return p.name == name; });
+    if (eq == std::string::npos || it == plan.processes.end()) {
+      std::string known;
+      for (const auto& p : plan.processes) known += (known.empty() ? "" : ", ") + p.name;
+      throw usage_error("--arg '" + a + "': expected PROCESS=ARGUMENT with PROCESS one of " + known);
+    }
+    it->args.push_back(a.substr(eq + 1));
   }
   if (!overrides.record_file.empty()) {
     ProcessPlan rec;

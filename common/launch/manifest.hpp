@@ -43,6 +43,9 @@ struct LaunchOverrides {
   std::string record_file;            ///< --record FILE: adds the recorder
   std::string run_root;               ///< --run-root DIR
   std::vector<std::string> sets;      ///< --set field=value on the manifest
+  /// --arg NAME=ARGUMENT: appended to the arguments of process NAME, in order (e.g.
+  /// "nav=--goal-name=wide_straight" picks a goal without editing the scenario).
+  std::vector<std::string> process_args;
 };
 
 /// Loads and checks `manifest_path`. Throws argus::Error(kUsage).

@@ -25,6 +25,9 @@ Command add_launch(CLI::App& app) {
   app.add_option("--record", o->overrides.record_file, "Also record every topic into FILE (MCAP)");
   app.add_option("--run-root", o->overrides.run_root, "Folder for the run folders (default: manifest's run_root)");
   app.add_option("--set", o->overrides.sets, "Set one manifest field: field.path=value (repeatable)");
+  app.add_option("--arg", o->overrides.process_args,
+                 "Append an argument to one process: PROCESS=ARGUMENT (repeatable), e.g. "
+                 "nav=--goal-name=wide_straight");
   app.add_flag("--check", o->check_only, "Check the manifest, print the start order and exit");
   app.footer(
       "Starts the processes in dependency order, waits for each one's readiness, prefixes their\n"

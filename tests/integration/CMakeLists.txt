@@ -26,3 +26,8 @@ add_dependencies(record_integration_test argus argus-camera argus-image-probe ar
 argus_add_gtest(NAME simulation_integration_test SOURCES simulation_test.cpp
   LIBS argus_test_support argus_dds argus_msgs argus_convert LABELS integration)
 add_dependencies(simulation_integration_test argus argus-dynamics argus-camera argus-record)
+
+argus_add_gtest(NAME uav_mission_integration_test SOURCES uav_mission_test.cpp
+  LIBS argus_test_support argus_dds argus_msgs LABELS integration)
+add_dependencies(uav_mission_integration_test argus argus-dynamics argus-camera argus-record argus-nav)
+

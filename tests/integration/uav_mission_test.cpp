@@ -1,0 +1,113 @@
+// The uav_mission scenario end to end over real DDS, as README's main job runs it: argus launch
+// deploy/uav_mission/launch.pbtxt (argus-dynamics, argus-camera, argus-nav, argus-record in
+// lockstep), then `argus report mission` on the recording.
+//   - every goal of deploy/uav_mission/nav.pbtxt is reached and landed on within 1 m, without
+//     a collision (the navigator steers on images alone: flow_junction, seed 002);
+//   - the same mission twice gives byte-identical recordings;
+//   - the report's summary and picture.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "common/dds/topics.hpp"
+#include "tests/support/process.hpp"
+#include "tests/support/recording.hpp"
+#include "tests/support/scenario.hpp"
+
+namespace argus::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::string kManifest = std::string(ARGUS_SOURCE_DIR) + "/deploy/uav_mission/launch.pbtxt";
+
+struct Flight {
+  std::string recording;   ///< the run's uav_mission.mcap
+  std::string report;      ///< `argus report mission` stdout
+  std::string picture;
+  std::string output;      ///< the launcher's
+  int launch_exit = -1;
+};
+
+Flight fly(const std::vector<std::string>& extra_args) {
+  Flight f;
+  Scenario s(kManifest, extra_args);
+  f.launch_exit = s.wait_exit(300s).value_or(-1);
+  f.output = s.output();
+  s.expect_clean();
+  for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
+    if (e.path().filename() == "uav_mission.mcap") f.recording = e.path().string();
+  }
+  if (f.recording.empty()) return f;
+  f.picture = temp_dir() + "/mission.png";
+  Process report(binary_path("argus"), {"report", "mission", f.recording, "-o", f.picture});
+  EXPECT_EQ(report.wait(60s), 0) << report.err();
+  f.report = report.out();
+  return f;
+}
+
+double field(const std::string& report, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(report, m, std::regex(name + ": ([-0-9.]+)"))) return -1;
+  return std::stod(m[1]);
+}
+
+void expect_reached(const Flight& f) {
+  ASSERT_EQ(f.launch_exit, 0) << f.output;
+  ASSERT_FALSE(f.recording.empty()) << "no uav_mission.mcap in the run folder\n" << f.output;
+  EXPECT_EQ(f.report.rfind("result: reached\n", 0), 0u) << f.report << f.output;
+  const double landing = field(f.report, "landing_error_m");
+  EXPECT_GE(landing, 0.0) << f.report;
+  EXPECT_LT(landing, 1.0) << f.report;
+  EXPECT_GT(field(f.report, "path_length_m"), 20.0) << f.report;
+  EXPECT_EQ(f.output.find("collision"), std::string::npos) << f.output;
+  EXPECT_TRUE(std::filesystem::exists(f.picture) && std::filesystem::file_size(f.picture) > 10000) << f.picture;
+}
+
+// The default goal (nav.pbtxt goal_name), exactly as `deploy/run.sh demo` flies it, twice.
+TEST(UavMission, TheDefaultMissionTurnsIntoTheNarrowStreetLandsAtTheGoalAndIsRepeatable) {
+  const Flight a = fly({});
+  expect_reached(a);
+  // One junction: left from the 20 m street into the 8 m one (the report lists it).
+  EXPECT_NE(a.report.find("junction_decisions: 1\n"), std::string::npos) << a.report;
+  EXPECT_NE(a.report.find("): left"), std::string::npos) << a.report;
+  const Flight b = fly({});
+  ASSERT_FALSE(b.recording.empty()) << b.output;
+  for (const char* topic : {topics::kVehicleState, topics::kNavCommand, topics::kNavDiagnostics, topics::kMissionEvent}) {
+    const auto pa = recorded_payloads(a.recording, topic);
+    const auto pb = recorded_payloads(b.recording, topic);
+    // Mission events are few (take-off, goal reached, landed); the streams are long.
+    EXPECT_GT(pa.size(), topic == std::string(topics::kMissionEvent) ? 1u : 100u) << topic;
+    EXPECT_TRUE(pa == pb) << topic << " differs between two runs of the same mission (" << pa.size() << " vs "
+                          << pb.size() << " messages)";
+  }
+  // The same report, but for the picture's path (each flight writes its own).
+  const auto without_picture = [](const std::string& r) { return r.substr(0, r.find("picture: ")); };
+  EXPECT_EQ(without_picture(a.report), without_picture(b.report));
+}
+
+class UavMissionGoal : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(UavMissionGoal, IsReachedAndLandedOn) {
+  const Flight f = fly({"--arg", std::string("nav=--goal-name=") + GetParam()});
+  expect_reached(f);
+  EXPECT_NE(f.output.find(std::string("'") + GetParam() + "'"), std::string::npos) << "the goal was not picked";
+}
+
+// The other goals of deploy/uav_mission/nav.pbtxt.
+INSTANTIATE_TEST_SUITE_P(Goals, UavMissionGoal,
+                         ::testing::Values("wide_to_narrow_right", "wide_to_wide_left", "wide_straight"));
+
+TEST(UavMission, AnUnknownGoalNameIsAClearStartUpError) {
+  Scenario s(kManifest, {"--arg", "nav=--goal-name=atlantis"});
+  const auto code = s.wait_exit(60s);
+  EXPECT_EQ(code, 2) << s.output();
+  EXPECT_NE(s.output().find("'atlantis' is not among `goals`"), std::string::npos) << s.output();
+  s.expect_clean(false);
+}
+
+}  // namespace
+}  // namespace argus::test
