@@ -15,6 +15,12 @@
 // flying slowly straight on so that depth becomes observable, unless its last decision
 // saw the front near (then it holds).
 //
+// Departures from the seed forced by closed-loop measurements (details at the params):
+//   motion_from_vehicle_state  ω, t of eq. (20) and the level frame from the vehicle state
+//                              (vehicle_motion.hpp); the seed's own estimate is reported.
+//   baseline_frames = 3        track over 12 cm instead of 4 cm at 1 m/s.
+//   SensorGeometry::down       ±10° instead of ±30° (a nearby wall fooled Table 4).
+//
 // Pure: no clock, no I/O, no threads; time comes from VehicleView::stamp_ns. Same inputs in
 // the same order give identical outputs. Bad input (empty or wrong-type frame, NaN state,
 // bad intrinsics, non-increasing stamps, too few points, failed estimates) gives a safe

@@ -5,3 +5,10 @@ argus_add_gtest(NAME nav_closed_loop_test
   SOURCES closed_loop_test.cpp
   LIBS nav_closed_loop
   LABELS unit)
+
+# The egomotion_sensors strategy (seed 000) in the obstacle course: one flight to the goal and
+# the determinism check (about 45 s in RelWithDebInfo).
+argus_add_gtest(NAME nav_ego_closed_loop_test
+  SOURCES ego_closed_loop_test.cpp
+  LIBS nav_closed_loop
+  LABELS unit)
