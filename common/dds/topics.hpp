@@ -18,6 +18,9 @@ inline constexpr const char* kHeadLeftImage = "head/left/image";        // argus
 inline constexpr const char* kHeadRightImage = "head/right/image";      // argus::msg::Image
 // navigation.idl
 inline constexpr const char* kNavDiagnostics = "nav/diagnostics";       // argus::msg::NavDiagnostics
+// surveillance.idl
+inline constexpr const char* kSurveillanceTracks = "surveillance/tracks";          // argus::msg::TrackList
+inline constexpr const char* kSurveillanceZoneEvent = "surveillance/zone_event";   // argus::msg::ZoneEvent
 // truth.idl (synthetic world ground truth)
 inline constexpr const char* kTruthPeople = "truth/people";             // argus::msg::PeopleTruth
 inline constexpr const char* kTruthTarget = "truth/target";             // argus::msg::TargetTruth
@@ -39,6 +42,8 @@ inline constexpr const char* kMissionEvent = "argus::msg::MissionEvent";
 inline constexpr const char* kHeadState = "argus::msg::HeadState";
 inline constexpr const char* kHeadCommand = "argus::msg::HeadCommand";
 inline constexpr const char* kNavDiagnostics = "argus::msg::NavDiagnostics";
+inline constexpr const char* kTrackList = "argus::msg::TrackList";
+inline constexpr const char* kZoneEvent = "argus::msg::ZoneEvent";
 inline constexpr const char* kPeopleTruth = "argus::msg::PeopleTruth";
 inline constexpr const char* kTargetTruth = "argus::msg::TargetTruth";
 inline constexpr const char* kServiceStatus = "argus::msg::ServiceStatus";

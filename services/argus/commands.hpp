@@ -26,6 +26,9 @@ Command add_flow(CLI::App& app);
 Command add_kinematics(CLI::App& app);
 
 /// argus report mission RECORDING [-o PICTURE.png] [--world WORLD.pbtxt]
+/// argus report tracks RECORDING [-o SHEET.png|VIDEO.avi] [--config SURVEILLANCE.pbtxt]
 Command add_report(CLI::App& app);
+/// The `tracks` subcommand of `argus report` (report_tracks_command.cpp); its Command runs it.
+Command add_report_tracks(CLI::App& report);
 
 }  // namespace argus::cli

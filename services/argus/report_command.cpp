@@ -1,5 +1,6 @@
 // argus report mission RECORDING -o PICTURE.png: the summary of a recorded uav_mission and its
 // picture (services/uav_navigator/report does the work; this reads the recording).
+// argus report tracks: report_tracks_command.cpp.
 
 #include <iostream>
 #include <map>
@@ -117,7 +118,9 @@ Command add_report(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   mission->footer("Prints `result: reached|collided|timeout`, time, path length and landing_error_m, then the\n"
                   "junction decisions. Exit 0 when the recording could be read, whatever the result.");
-  return [o] {
+  const Command tracks = add_report_tracks(app);
+  return [o, mission, tracks]() -> int {
+    if (!mission->parsed()) return tracks();
     ReadCounts counts;
     const nav::report::MissionLog log = read_mission(o->file, counts);
     if (counts.states == 0) {

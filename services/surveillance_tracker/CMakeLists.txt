@@ -24,3 +24,31 @@ argus_warnings(surveillance_mot)
 if(ARGUS_BUILD_TESTS)
   add_subdirectory(core/test)
 endif()
+
+# The config mapping (proto -> core params, consistency checks): shared by the node and
+# `argus report tracks` (which draws the critical areas through the same ground plane). No DDS.
+add_library(surveillance_config STATIC config.cpp)
+target_include_directories(surveillance_config PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(surveillance_config PUBLIC surveillance_core argus_config)
+argus_warnings(surveillance_config)
+
+# `argus report tracks`: summary, frames with tracks drawn, ground-track plot. No DDS.
+add_library(surveillance_report STATIC report/tracks_report.cpp)
+target_include_directories(surveillance_report PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(surveillance_report PUBLIC surveillance_core argus_viz)
+argus_warnings(surveillance_report)
+
+# The DDS node and argus-surveillance.
+add_library(surveillance_node STATIC node.cpp)
+target_include_directories(surveillance_node PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(surveillance_node PUBLIC surveillance_config argus_app argus_dds argus_convert argus_msgs)
+argus_warnings(surveillance_node)
+
+add_executable(argus-surveillance main.cpp)
+target_link_libraries(argus-surveillance PRIVATE surveillance_node)
+argus_warnings(argus-surveillance)
+install(TARGETS argus-surveillance RUNTIME DESTINATION bin)
+
+if(ARGUS_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -31,3 +31,8 @@ argus_add_gtest(NAME uav_mission_integration_test SOURCES uav_mission_test.cpp
   LIBS argus_test_support argus_dds argus_msgs LABELS integration)
 add_dependencies(uav_mission_integration_test argus argus-dynamics argus-camera argus-record argus-nav)
 
+argus_add_gtest(NAME surveillance_integration_test SOURCES surveillance_test.cpp
+  LIBS argus_test_support argus_dds argus_msgs LABELS integration)
+add_dependencies(surveillance_integration_test argus argus-camera argus-surveillance argus-record argus-play)
+target_compile_definitions(surveillance_integration_test PRIVATE
+  OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
