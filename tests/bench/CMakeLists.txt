@@ -37,3 +37,9 @@ target_link_libraries(surveillance_bench PRIVATE surveillance_core opencv_video 
 argus_warnings(surveillance_bench)
 target_compile_definitions(surveillance_bench PRIVATE OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
 set_target_properties(surveillance_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(mission_bench mission_bench.cpp)
+target_link_libraries(mission_bench PRIVATE nav_closed_loop argus_test_support CLI11::CLI11)
+argus_warnings(mission_bench)
+set_target_properties(mission_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(mission_bench argus argus-dynamics argus-camera argus-nav argus-record)

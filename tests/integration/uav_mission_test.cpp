@@ -99,7 +99,8 @@ TEST_P(UavMissionGoal, IsReachedAndLandedOn) {
 
 // The other goals of deploy/uav_mission/nav.pbtxt.
 INSTANTIATE_TEST_SUITE_P(Goals, UavMissionGoal,
-                         ::testing::Values("wide_to_narrow_right", "wide_to_wide_left", "wide_straight"));
+                         ::testing::Values("wide_to_narrow_right", "wide_to_wide_left", "wide_straight",
+                                           "far_narrow_right"));
 
 TEST(UavMission, AnUnknownGoalNameIsAClearStartUpError) {
   Scenario s(kManifest, {"--arg", "nav=--goal-name=atlantis"});

@@ -1,6 +1,7 @@
 #include "services/uav_navigator/offline/closed_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -233,9 +234,16 @@ MissionSummary run_closed_loop(const ClosedLoopParams& p, const FrameObserver& o
                                                             : MissionResult::kTimeout;
       break;
     }
+    using Clock = std::chrono::steady_clock;
+    const auto seconds_since = [](Clock::time_point t0) {
+      return std::chrono::duration<double>(Clock::now() - t0).count();
+    };
+    auto t0 = Clock::now();
     if (!view.render(body_pose(v), static_cast<double>(v.stamp_ns) * 1e-9, image, &error)) {
       throw Error(ExitCode::kUsage, "closed loop: " + error);
     }
+    s.wall.render_s += seconds_since(t0);
+    t0 = Clock::now();
     Command strategy_cmd;
     const FlowJunctionDiagnostics* diag = nullptr;
     std::optional<ego::StepResult> ego_out;
@@ -266,12 +274,15 @@ MissionSummary run_closed_loop(const ClosedLoopParams& p, const FrameObserver& o
       s.min_mover_clearance_m = std::min(s.min_mover_clearance_m, c.mover_m);
     }
     const Command cmd = mission.command(v, strategy_cmd);
+    s.wall.navigator_s += seconds_since(t0);
     if (observer) {
       observer(FrameRecord{static_cast<int>(frame), v, image, phase, diag, cmd,
                            ego_out ? &ego_out->diagnostics : nullptr});
     }
+    t0 = Clock::now();
     (void)sim.set_nav_command(to_dynamics(cmd));
     for (int i = 0; i < steps_per_frame; ++i) sim.step();
+    s.wall.dynamics_s += seconds_since(t0);
   }
   return s;
 }

@@ -92,6 +92,15 @@ struct PathPoint {
   MissionPhase phase = MissionPhase::kTakeOff;
 };
 
+/// Wall time spent in each stage of the loop, for the mission benchmark
+/// (tests/bench/mission_bench.cpp). The only non-deterministic part of the summary: neither
+/// format_summary nor the determinism tests look at it.
+struct StageWallTimes {
+  double render_s = 0;     ///< the camera: rendering the frame of each state
+  double navigator_s = 0;  ///< mission logic and strategy
+  double dynamics_s = 0;   ///< the simulator's steps between frames (1 kHz physics)
+};
+
 struct MissionSummary {
   MissionResult result = MissionResult::kTimeout;
   double time_s = 0;             ///< simulated time at the end
@@ -104,6 +113,7 @@ struct MissionSummary {
   std::vector<MissionTransition> transitions;
   std::vector<std::string> events;  ///< vehicle events (take-off, landed, collision: what)
   std::vector<PathPoint> path;
+  StageWallTimes wall;
   // egomotion_sensors only (empty / zero for flow_junction):
   std::vector<EgoDecision> ego_decisions;  ///< every navigate frame
   /// Navigate frames per reason (index = ego::Reason) and per chosen direction.

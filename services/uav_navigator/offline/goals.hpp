@@ -24,12 +24,14 @@ struct NamedGoal {
   std::string_view route;   ///< what the flight does (measured, closed_loop_test.cpp)
 };
 
-inline constexpr std::array<NamedGoal, 5> kCityGoals = {{
+inline constexpr std::array<NamedGoal, 6> kCityGoals = {{
     {"east_street0", {20, 0}, 0.0, {75.0, 0.0}, "default start: straight along the 8 m edge street 0"},
     {"wide_to_narrow_left", {20, 102}, 0.0, {48.0, 130.0}, "20 m street y=102, left into the 8 m street x=48"},
     {"wide_to_narrow_right", {20, 102}, 0.0, {48.0, 75.0}, "20 m street y=102, right into the 8 m street x=48"},
     {"wide_to_wide_left", {20, 102}, 0.0, {102.0, 135.0}, "straight past x=48, left into the 20 m street x=102"},
     {"wide_straight", {20, 102}, 0.0, {180.0, 102.0}, "straight along the 20 m street y=102 past three junctions"},
+    {"far_narrow_right", {20, 102}, 0.0, {156.0, 75.0},
+     "straight past x=48 and x=102, right into the 8 m street x=156"},
 }};
 
 }  // namespace argus::nav

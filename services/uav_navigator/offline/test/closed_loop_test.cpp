@@ -36,7 +36,15 @@ const NamedGoal& goal_named(std::string_view name) {
 
 TEST(ClosedLoop, StraightAlongStreetZeroFromTheDefaultStart) { expect_reached(goal_named("east_street0")); }
 
-TEST(ClosedLoop, TurnsFromTheWideStreetIntoTheNarrowOne) { expect_reached(goal_named("wide_to_narrow_left")); }
+TEST(ClosedLoop, TurnsFromTheWideStreetIntoTheNarrowOne) {
+  const MissionSummary s = run_closed_loop(mission_to(goal_named("wide_to_narrow_left")));
+  SCOPED_TRACE(format_summary(s));
+  EXPECT_EQ(s.result, MissionResult::kReached);
+  EXPECT_LT(s.landing_error_m, 1.0);
+  ASSERT_FALSE(s.decisions.empty());
+  EXPECT_EQ(s.decisions.front().choice.action, JunctionAction::kLeft);
+  EXPECT_LT(s.decisions.front().position_m.x(), 48.0);  // seen ahead, before the crossing
+}
 
 TEST(ClosedLoop, SameMissionTwiceIsBitIdentical) {
   ClosedLoopParams p = mission_to(goal_named("east_street0"));
@@ -52,10 +60,26 @@ TEST(ClosedLoop, SameMissionTwiceIsBitIdentical) {
   EXPECT_EQ(format_summary(a), format_summary(b));
 }
 
-// The other goals of goals.hpp (longer flights): label `slow`.
-class ClosedLoopSlow : public ::testing::TestWithParam<size_t> {};
-TEST_P(ClosedLoopSlow, ReachesTheGoal) { expect_reached(kCityGoals[GetParam()]); }
-INSTANTIATE_TEST_SUITE_P(Goals, ClosedLoopSlow, ::testing::Range<size_t>(2, kCityGoals.size()));
+// The threshold experiment of seed 002 (Figs. 10 and 11: T_L 0.5 "cannot see narrow roads",
+// 1.5 turns from the wide road into the narrow one). Ours: with T_L = 0.06 the UAV turns left
+// into the 8 m street x = 48 (the test above); with a twelfth of it, it flies straight past
+// that street. Measured difference to the seed: our small threshold misses the wide crossings
+// too (the minimum of v_mL, v_mR medians is 0.0071 at the narrow crossing and 0.0064 at the
+// wide one, so no T_L separates them with margin); the seed's 0.5 run still found wide roads.
+TEST(ClosedLoop, ASmallJunctionThresholdMissesTheNarrowStreet) {
+  ClosedLoopParams p = mission_to(goal_named("wide_to_narrow_left"));
+  p.strategy.junction_threshold = 0.005;
+  p.timeout_s = 60.0;  // take-off, then 54 m along the wide street: past x = 48
+  const MissionSummary s = run_closed_loop(p);
+  SCOPED_TRACE(format_summary(s));
+  EXPECT_EQ(s.result, MissionResult::kTimeout);
+  for (const auto& d : s.decisions) EXPECT_GT(d.position_m.x(), 60.0) << "a junction decision before x = 60";
+  EXPECT_GT(s.final_position_m.x(), 60.0);                  // went on east, past the narrow street
+  EXPECT_NEAR(s.final_position_m.y(), 102.0, 3.0);          // still in the 20 m street
+}
+
+// Every goal of goals.hpp is flown end to end over DDS in tests/integration/uav_mission_test.cpp;
+// here only the two above (in process, the quicker loop for changing the navigator).
 
 }  // namespace
 }  // namespace argus::nav
