@@ -25,17 +25,17 @@ Threshold find_threshold(const std::vector<double>& d, const MotionSeparationPar
   Threshold out;
   if (split.status != Status::kOk) return out;
   if (split.upper_mean - split.lower_mean < std::log(params.min_class_ratio)) return out;
-  const double k = std::exp(split.threshold) - params.residual_floor_px2;
-  if (k < params.min_threshold_px2) return out;
+  // A cut below the noise level is raised to it (a residual that flow noise can explain never
+  // makes a point non-static); the split stands if some of the upper class is still above.
+  const double k = std::max(std::exp(split.threshold) - params.residual_floor_px2, params.min_threshold_px2);
+  if (std::none_of(d.begin(), d.end(), [k](double di) { return di > k; })) return out;
   out.found = true;
   out.value_px2 = k;
   return out;
 }
 
-// Steps 2-4 of the header for a given transform.
-void classify(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
-              const MotionSeparationParams& params, MotionSeparation& out) {
-  out.residuals_px2 = similarity_residuals(out.transform, p, v);  // seed 000 eq. (8)
+// Steps 3-4 of the header on out.residuals_px2.
+void classify_residuals(const MotionSeparationParams& params, MotionSeparation& out) {
   const std::vector<double>& d = out.residuals_px2;
   // First cut on all residuals. Otsu on three classes can cut either gap: if the part
   // below the cut still holds two classes, the cut was the dynamic/outlier gap (k2) and the
@@ -148,7 +148,25 @@ MotionSeparation separate_motion(std::span<const Eigen::Vector2d> p,
       ++out.refits_done;
     }
   }
-  classify(p, v, params, out);
+  out.residuals_px2 = similarity_residuals(out.transform, p, v);  // seed 000 eq. (8)
+  classify_residuals(params, out);
+  return out;
+}
+
+MotionSeparation separate_by_residuals(std::span<const double> residuals_px2,
+                                       const MotionSeparationParams& params) {
+  validate(params);
+  MotionSeparation out;
+  if (residuals_px2.empty()) return out;  // kEmptyInput
+  for (const double d : residuals_px2) {
+    if (!std::isfinite(d) || d < 0.0) {
+      out.status = Status::kNonFinite;
+      return out;
+    }
+  }
+  out.status = Status::kOk;
+  out.residuals_px2.assign(residuals_px2.begin(), residuals_px2.end());
+  classify_residuals(params, out);
   return out;
 }
 

@@ -29,8 +29,9 @@
 //    log of near-zero static residuals from spreading the static class towards −∞.
 //  - "k does not exist": Otsu always returns a cut, so a cut counts as a threshold only if
 //    its classes differ by a factor exp(μ1 − μ0) >= min_class_ratio in (d + d_floor)
-//    (geometric means), and k >= min_threshold_px2 (a residual that flow noise can explain
-//    never makes a point non-static). Otsu's separability η is not used: at k1 the upper
+//    (geometric means); a cut below min_threshold_px2 is raised to it (a residual that flow
+//    noise can explain never makes a point non-static), and the threshold exists only if
+//    some residual is still above it. Otsu's separability η is not used: at k1 the upper
 //    class is itself two classes (dynamic + outliers), which lowers η of a correct cut to
 //    the value of a cut through one mode (≈ 0.7 in the tests).
 //  - Refit (robust bootstrap of eq. (7)): the seed minimises eq. (7) over "a set of n
@@ -105,5 +106,13 @@ void validate(const MotionSeparationParams& params);
 [[nodiscard]] MotionSeparation separate_motion(std::span<const Eigen::Vector2d> p,
                                                std::span<const Eigen::Vector2d> v,
                                                const MotionSeparationParams& params = {});
+
+/// Steps 3-4 alone, on residuals [px²] of another motion constraint (e.g. the epipolar
+/// residuals of a known camera motion, services/uav_navigator/core/egomotion_sensors): the
+/// same thresholds k1, k2 and labels. `transform` stays the identity. kEmptyInput for no
+/// residual, kNonFinite for a NaN, infinite or negative one (vectors then empty). Throws
+/// only for invalid params.
+[[nodiscard]] MotionSeparation separate_by_residuals(std::span<const double> residuals_px2,
+                                                     const MotionSeparationParams& params = {});
 
 }  // namespace argus::estimation

@@ -113,6 +113,10 @@ SensorReading read_sensor(const Sector& sector_abs, std::span<const AzimuthEleva
     r.distance_class = DistanceClass::kMedium;
     r.class_capped_by_dynamic = true;
   }
+  if (enc.dynamic_points_for_near > 0 && r.dynamic_points >= enc.dynamic_points_for_near) {
+    r.distance_class = DistanceClass::kNear;
+    r.class_near_by_dynamic = true;
+  }
   return r;
 }
 

@@ -104,6 +104,7 @@ struct SensorReading {
   DistanceClass distance_class = DistanceClass::kMedium;
   bool class_from_empty = false;     ///< no cluster: the class is the configured default
   bool class_capped_by_dynamic = false;  ///< far lowered to medium by dynamic points
+  bool class_near_by_dynamic = false;    ///< made near by dynamic_points_for_near
 };
 
 /// How the class of a reading is encoded (seed 000 §6.2 plus two rules the seed leaves open).
@@ -115,6 +116,11 @@ struct EncodingParams {
   /// At least this many dynamic points in a sector cap its class at medium (an independently
   /// moving object has no reliable depth from eq. (20) but is an obstacle); 0 disables.
   std::size_t dynamic_points_for_medium = 3;
+  /// At least this many dynamic points make the sector near whatever its static depth: an
+  /// independently moving object that covers that much of the sector is close or coming
+  /// closer, and eq. (20) gives it no range (departure; the seed does not say how dynamic
+  /// points enter the sensors). 0 disables.
+  std::size_t dynamic_points_for_near = 8;
 };
 
 /// Fills one sensor: the points whose ray (level frame) lies in `sector_abs`, their distances

@@ -98,9 +98,29 @@ Command hover_command(const VehicleView& view) {
 Command decide(const FlowObservation& flow, const VehicleView& view, const ForwardCamera& camera,
                const Goal& goal, const EgomotionSensorsParams& params, DecisionMemory& memory,
                Diagnostics& diag) {
-  // seed 000 §4: motion separation on the per-frame flow [px].
-  const estimation::MotionSeparation sep =
-      estimation::separate_motion(flow.points_px, flow.flow_px, params.separation);
+  // seed 000 §4: motion separation on the per-frame flow [px]; with the camera motion known,
+  // on its epipolar residuals (vehicle_motion.hpp), converted to px per flow interval.
+  const bool epipolar = params.motion_from_vehicle_state && params.epipolar_separation &&
+                        flow.vehicle_motion != nullptr;
+  estimation::MotionSeparation sep;
+  if (epipolar) {
+    const double ys = camera.fx / camera.fy;
+    std::vector<Eigen::Vector2d> p_all, v_all_s;
+    const std::size_t m = std::min(flow.points_px.size(), flow.flow_px.size());
+    for (std::size_t i = 0; i < m; ++i) {
+      const Eigen::Vector2d& p = flow.points_px[i];
+      p_all.emplace_back(p.x(), camera.cy + (p.y() - camera.cy) * ys);
+      v_all_s.emplace_back(flow.flow_px[i].x() / flow.dt_s, flow.flow_px[i].y() * ys / flow.dt_s);
+    }
+    const estimation::SphericalFlow all = estimation::image_flow_to_sphere(
+        p_all, v_all_s, camera.fx, Eigen::Vector2d(camera.cx, camera.cy));
+    std::vector<double> d_px2 = epipolar_residuals_rad_s(all.u, all.u_dot, *flow.vehicle_motion,
+                                                         params.min_angle_to_foe_rad);
+    for (double& d : d_px2) d = std::pow(d * camera.fx * flow.dt_s, 2);  // rad/s -> px² per interval
+    sep = estimation::separate_by_residuals(d_px2, params.separation);
+  } else {
+    sep = estimation::separate_motion(flow.points_px, flow.flow_px, params.separation);
+  }
   if (sep.status != estimation::Status::kOk) {
     return hold(view, Reason::kSeparationFailed, std::string(estimation::to_string(sep.status)),
                 memory, diag);
@@ -233,6 +253,7 @@ Command decide(const FlowObservation& flow, const VehicleView& view, const Forwa
   down_encoding.fuzzy = params.height.ground;
   down_encoding.empty_class = DistanceClass::kMedium;  // no ground seen: keep the height
   down_encoding.dynamic_points_for_medium = 0;
+  down_encoding.dynamic_points_for_near = 0;
   diag.down = read_sensor(params.geometry.down, ae, height_m, {}, params.down_clusters,
                           down_encoding);
   diag.sensors_valid = true;

@@ -18,6 +18,8 @@
 // Departures from the seed forced by closed-loop measurements (details at the params):
 //   motion_from_vehicle_state  ω, t of eq. (20) and the level frame from the vehicle state
 //                              (vehicle_motion.hpp); the seed's own estimate is reported.
+//   epipolar_separation        §4's thresholds on the epipolar residuals of that motion
+//                              instead of the similarity's (a crossing object looked static).
 //   baseline_frames = 3        track over 12 cm instead of 4 cm at 1 m/s.
 //   SensorGeometry::down       ±10° instead of ±30° (a nearby wall fooled Table 4).
 //
@@ -85,6 +87,10 @@ struct EgomotionSensorsParams {
   /// take ω and t of eq. (20) from the vehicle state when step() has it. The seed's own
   /// estimate is still computed and reported. false: the seed's (ω, t) as before.
   bool motion_from_vehicle_state = true;
+  /// With the motion from the vehicle state: split static, dynamic and outlier points (§4) on
+  /// the epipolar residuals of that motion instead of the similarity's eq. (8) (departure,
+  /// vehicle_motion.hpp epipolar_residuals_rad_s). false: the seed's similarity always.
+  bool epipolar_separation = true;
   /// With the motion from the vehicle state: rays nearer the focus of expansion than this get
   /// no range (no parallax there) [rad], in [0, π/2).
   double min_angle_to_foe_rad = 0.03490658503988659;  // 2°

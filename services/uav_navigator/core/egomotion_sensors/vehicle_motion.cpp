@@ -74,4 +74,29 @@ std::vector<double> ranges_given_motion_m(std::span<const Eigen::Vector3d> u,
   return out;
 }
 
+std::vector<double> epipolar_residuals_rad_s(std::span<const Eigen::Vector3d> u,
+                                             std::span<const Eigen::Vector3d> u_dot,
+                                             const CameraMotion& motion,
+                                             double min_angle_to_foe_rad) {
+  const std::size_t n = std::min(u.size(), u_dot.size());
+  std::vector<double> out(n, 0.0);
+  const double speed = motion.velocity_mps.norm();
+  const bool moving = speed > 0.0 && std::isfinite(speed);
+  const Eigen::Vector3d t = moving ? Eigen::Vector3d(motion.velocity_mps / speed) : Eigen::Vector3d::Zero();
+  const double min_sin = std::sin(min_angle_to_foe_rad);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d w = u_dot[i] + motion.omega_rad_s.cross(u[i]);
+    const Eigen::Vector3d e = t - u[i].dot(t) * u[i];  // towards the FOE, tangent at u, |e| = sin(angle)
+    const double e_norm = e.norm();
+    if (!moving || !(e_norm > min_sin)) {
+      out[i] = w.norm();
+      continue;
+    }
+    const Eigen::Vector3d e_hat = e / e_norm;
+    const double along = w.dot(e_hat);  // < 0 for a static point (away from the FOE)
+    out[i] = (w - along * e_hat).norm() + std::max(0.0, along);
+  }
+  return out;
+}
+
 }  // namespace argus::nav::ego

@@ -64,4 +64,21 @@ struct CameraMotion {
                                                         const CameraMotion& motion,
                                                         double min_angle_to_foe_rad);
 
+/// The motion constraint of seed 000 §4 when the camera motion is known. Departure: the seed
+/// approximates the projected camera motion by a 2-D similarity (eq. (7)), which holds for
+/// small translations; at 1 m/s among obstacles 1-5 m away the parallax of static points
+/// spreads their eq. (8) residuals as wide as an independently moving object's (the crossing
+/// object of the obstacle course came out static or outlier, measured). With ω and t known
+/// the exact constraint is the
+/// epipolar one: the derotated flow w = u̇ + ω×u of a static point points away from the focus
+/// of expansion, along −(t̂ − (u·t̂)u), whatever its depth. Residual [rad/s]: the part of w
+/// across that direction plus any part towards the FOE (negative depth); within
+/// `min_angle_to_foe_rad` of the FOE, where the direction is undefined, all of |w|; with zero
+/// speed, |w| (a static scene shows no derotated flow). The thresholds k1, k2 of §4 are then
+/// found on these residuals as on the seed's (estimation::separate_by_residuals).
+[[nodiscard]] std::vector<double> epipolar_residuals_rad_s(std::span<const Eigen::Vector3d> u,
+                                                           std::span<const Eigen::Vector3d> u_dot,
+                                                           const CameraMotion& motion,
+                                                           double min_angle_to_foe_rad);
+
 }  // namespace argus::nav::ego

@@ -58,10 +58,29 @@ TEST(EgomotionSensorsClosedLoop, SameMissionTwiceIsBitIdentical) {
   EXPECT_EQ(format_summary(a), format_summary(b));
 }
 
-// Known limitation, kept as a record (run with --gtest_also_run_disabled_tests): the points of
-// the crossing object are classified static or outlier by seed 000 §4 when it enters the path,
-// eq. (20) then reads it far, and the vehicle flies into it (x = 31.2 m, t = 32 s).
-TEST(EgomotionSensorsClosedLoop, DISABLED_MovingObjectIsAKnownLimitation) {
+// The crossing object moving (1.2 m/s across the corridor at x = 32 m, back and forth), motion
+// separated on the epipolar residuals of the known motion (vehicle_motion.hpp): the vehicle
+// flies on to the goal. Measured: reached, landing 0.11 m, closest to the object 2.2 m; at
+// 0.4 m/s the same. Not checked here yet: which of the object's points were labelled dynamic
+// (the loop has no per-point ground truth; EpipolarResiduals in strategy_test.cpp checks the
+// labels on a closed-form flow field).
+TEST(EgomotionSensorsClosedLoop, FliesPastTheCrossingObjectToTheGoal) {
+  ClosedLoopParams p = course();
+  p.world.mutable_obstacle_course()->set_mover_speed_mps(1.2);
+  const MissionSummary s = run_closed_loop(p);
+  SCOPED_TRACE(format_summary(s));
+  EXPECT_EQ(s.result, MissionResult::kReached);
+  EXPECT_LT(s.landing_error_m, 1.0);
+  EXPECT_GT(s.min_mover_clearance_m, 0.5);
+  for (const auto& e : s.events) EXPECT_EQ(e.find("collision"), std::string::npos) << e;
+}
+
+// Known limitation, kept as a record (run with --gtest_also_run_disabled_tests): at the
+// course's default 0.8 m/s the object meets the vehicle on a constant bearing of about −35°
+// to −39° (computed from both paths over the last 5 s), outside the ±30° of the 60° camera;
+// its near corner enters the view about 1 s and 1.5 m before contact, too late to turn
+// (collision at x = 31.2 m, t = 32 s). No strategy on this camera can see it sooner.
+TEST(EgomotionSensorsClosedLoop, DISABLED_AnObjectOnACollisionCourseOutsideTheViewIsAKnownLimitation) {
   const MissionSummary s = run_closed_loop(course());
   SCOPED_TRACE(format_summary(s));
   EXPECT_EQ(s.result, MissionResult::kReached);

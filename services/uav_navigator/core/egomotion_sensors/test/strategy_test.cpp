@@ -407,5 +407,59 @@ TEST_F(RangesFromVehicleMotion, ThreeFrameBaselineMatchesTheWorldAtOneMetrePerSe
               e1, e3, er);
 }
 
+
+// ------------------------------------------------- epipolar motion separation (known motion)
+
+// Closed form: rays over a 60° view, depths 1-20 m, camera moving forward at 1 m/s and turning
+// at 0.2 rad/s. Static flow u̇ = −ω×u − ‖t‖(t̂ − (u·t̂)u)/Z has zero residual at any depth; a
+// flow across the epipolar direction, or towards the FOE, has exactly that much.
+TEST(EpipolarResiduals, StaticPointsAreZeroAtAnyDepthAndMotionShowsAsItsSize) {
+  CameraMotion m;
+  m.velocity_mps = {0.1, 0.0, 1.0};
+  m.omega_rad_s = {0.0, 0.2, 0.05};
+  const Eigen::Vector3d t_hat = m.velocity_mps.normalized();
+  std::vector<Eigen::Vector3d> u, u_dot;
+  for (int i = 0; i < 50; ++i) {
+    const double az = (-25.0 + i) * kDeg, el = (-15.0 + 0.6 * i) * kDeg;
+    const Eigen::Vector3d r = Eigen::Vector3d(std::tan(az), std::tan(el), 1.0).normalized();
+    const double depth = 1.0 + 0.38 * i;
+    u.push_back(r);
+    u_dot.push_back(-m.omega_rad_s.cross(r) - m.velocity_mps.norm() * (t_hat - r.dot(t_hat) * r) / depth);
+  }
+  const std::vector<double> zero = epipolar_residuals_rad_s(u, u_dot, m, 2 * kDeg);
+  ASSERT_EQ(zero.size(), u.size());
+  for (std::size_t i = 0; i < zero.size(); ++i) EXPECT_LT(zero[i], 1e-12) << i;
+
+  // Point 10: an extra 0.05 rad/s across its epipolar direction; point 20: 0.03 rad/s
+  // towards the FOE (a negative depth).
+  auto moved = u_dot;
+  const Eigen::Vector3d e10 = (t_hat - u[10].dot(t_hat) * u[10]).normalized();
+  moved[10] += 0.05 * u[10].cross(e10);
+  const Eigen::Vector3d e20 = (t_hat - u[20].dot(t_hat) * u[20]).normalized();
+  const double away20 = -(moved[20] + m.omega_rad_s.cross(u[20])).dot(e20);  // > 0 for static
+  moved[20] += (away20 + 0.03) * e20;
+  const std::vector<double> r = epipolar_residuals_rad_s(u, moved, m, 2 * kDeg);
+  EXPECT_NEAR(r[10], 0.05, 1e-12);
+  EXPECT_NEAR(r[20], 0.03, 1e-12);
+
+  // Hovering (no translation): the residual is the derotated flow itself.
+  CameraMotion hover = m;
+  hover.velocity_mps.setZero();
+  const std::vector<double> h = epipolar_residuals_rad_s(u, moved, hover, 2 * kDeg);
+  EXPECT_NEAR(h[10], (moved[10] + hover.omega_rad_s.cross(u[10])).norm(), 1e-12);
+
+  // §4's thresholds on these residuals: 48 static points with 0.2 px of noise, 2 moving.
+  std::vector<double> d_px2;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double px = r[i] * 400.0 * 0.12 + 0.2 * std::sin(1.7 * static_cast<double>(i));  // f 400 px, 120 ms
+    d_px2.push_back(px * px);
+  }
+  const auto sep = estimation::separate_by_residuals(d_px2, {});
+  ASSERT_EQ(sep.status, estimation::Status::kOk);
+  EXPECT_EQ(sep.labels[10], estimation::PointClass::kDynamic);
+  EXPECT_EQ(sep.labels[20], estimation::PointClass::kDynamic);
+  EXPECT_EQ(sep.static_count, 48u);
+}
+
 }  // namespace
 }  // namespace argus::nav::ego
