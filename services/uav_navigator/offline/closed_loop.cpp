@@ -277,7 +277,8 @@ MissionSummary run_closed_loop(const ClosedLoopParams& p, const FrameObserver& o
     s.wall.navigator_s += seconds_since(t0);
     if (observer) {
       observer(FrameRecord{static_cast<int>(frame), v, image, phase, diag, cmd,
-                           ego_out ? &ego_out->diagnostics : nullptr});
+                           ego_out ? &ego_out->diagnostics : nullptr, &view.world(),
+                           view.T_world_camera(body_pose(v)), ego_camera});
     }
     t0 = Clock::now();
     (void)sim.set_nav_command(to_dynamics(cmd));

@@ -18,8 +18,10 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "common/world/world.hpp"
 #include "services/uav_navigator/core/egomotion_sensors/strategy.hpp"
 #include "services/uav_navigator/core/flow_junction/flow_junction.hpp"
 #include "services/uav_navigator/core/mission/mission.hpp"
@@ -135,6 +137,11 @@ struct FrameRecord {
   const FlowJunctionDiagnostics* diagnostics;  ///< flow_junction only
   const Command& command;
   const ego::Diagnostics* ego_diagnostics = nullptr;  ///< egomotion_sensors only
+  /// Ground truth for tests: the world and the forward camera's pose and model this frame
+  /// was rendered with (camera frame x right, y down, z forward).
+  const world::World* world = nullptr;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  ForwardCamera camera;
 };
 using FrameObserver = std::function<void(const FrameRecord&)>;
 

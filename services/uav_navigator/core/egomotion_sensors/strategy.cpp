@@ -125,6 +125,9 @@ Command decide(const FlowObservation& flow, const VehicleView& view, const Forwa
     return hold(view, Reason::kSeparationFailed, std::string(estimation::to_string(sep.status)),
                 memory, diag);
   }
+  diag.points_px.clear();
+  for (std::size_t i = 0; i < sep.labels.size(); ++i) diag.points_px.push_back(flow.points_px[i] + flow.flow_px[i]);
+  diag.point_labels = sep.labels;
   diag.static_points = sep.static_count;
   diag.dynamic_points = sep.dynamic_count;
   diag.outlier_points = sep.outlier_count;

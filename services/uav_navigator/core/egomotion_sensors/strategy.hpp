@@ -137,6 +137,10 @@ struct Diagnostics {
   std::size_t outlier_points = 0;
   bool k1_found = false, k2_found = false;
   double k1_px2 = 0.0, k2_px2 = 0.0;
+  /// Every tracked point where it is in THIS frame (q_i = p_i + v_i) [px] and its §4 label,
+  /// for pictures and for tests against the world's ground truth. Empty before §4 ran.
+  std::vector<Eigen::Vector2d> points_px;
+  std::vector<estimation::PointClass> point_labels;
   // seed 000 §5 (camera frame: x right, y down, z forward)
   bool egomotion_valid = false;
   Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();

@@ -7,6 +7,9 @@
 // flight fits the unit-test budget (about 15 s of CPU per minute of flight).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
+
 #include "services/uav_navigator/offline/obstacle_course.hpp"
 
 namespace argus::nav {
@@ -61,17 +64,47 @@ TEST(EgomotionSensorsClosedLoop, SameMissionTwiceIsBitIdentical) {
 // The crossing object moving (1.2 m/s across the corridor at x = 32 m, back and forth), motion
 // separated on the epipolar residuals of the known motion (vehicle_motion.hpp): the vehicle
 // flies on to the goal. Measured: reached, landing 0.11 m, closest to the object 2.2 m; at
-// 0.4 m/s the same. Not checked here yet: which of the object's points were labelled dynamic
-// (the loop has no per-point ground truth; EpipolarResiduals in strategy_test.cpp checks the
-// labels on a closed-form flow field).
+// 0.4 m/s the same. The labels are checked against the world: the ray through each point
+// tells whether it lies on the object.
 TEST(EgomotionSensorsClosedLoop, FliesPastTheCrossingObjectToTheGoal) {
   ClosedLoopParams p = course();
   p.world.mutable_obstacle_course()->set_mover_speed_mps(1.2);
-  const MissionSummary s = run_closed_loop(p);
+  // Ground truth of each labelled point: what the ray through it hits at the frame's time.
+  std::array<size_t, 3> on_mover{}, on_static{};  // by label: static, dynamic, outlier
+  const auto observer = [&](const FrameRecord& r) {
+    if (r.ego_diagnostics == nullptr || r.world == nullptr) return;
+    const ego::Diagnostics& d = *r.ego_diagnostics;
+    for (size_t i = 0; i < d.points_px.size() && i < d.point_labels.size(); ++i) {
+      const Eigen::Vector3d ray_cam((d.points_px[i].x() - r.camera.cx) / r.camera.fx,
+                                    (d.points_px[i].y() - r.camera.cy) / r.camera.fy, 1.0);
+      world::RayHit hit;
+      if (r.world->ray_cast(r.T_world_camera.translation(), (r.T_world_camera.linear() * ray_cam).normalized(),
+                            100.0, static_cast<double>(r.view.stamp_ns) * 1e-9, hit) != world::Status::kOk ||
+          !hit.hit) {
+        continue;
+      }
+      auto& counts = hit.kind == world::Kind::kMover ? on_mover : on_static;
+      ++counts[static_cast<size_t>(d.point_labels[i])];
+    }
+  };
+  const MissionSummary s = run_closed_loop(p, observer);
   SCOPED_TRACE(format_summary(s));
+  std::printf("points on the crossing object: %zu static, %zu dynamic, %zu outlier; on static surfaces: %zu static, "
+              "%zu dynamic, %zu outlier\n",
+              on_mover[0], on_mover[1], on_mover[2], on_static[0], on_static[1], on_static[2]);
   EXPECT_EQ(s.result, MissionResult::kReached);
   EXPECT_LT(s.landing_error_m, 1.0);
   EXPECT_GT(s.min_mover_clearance_m, 0.5);
+  // Measured: on the object 350 static, 1122 dynamic, 374 outlier; on static surfaces 99.3 %
+  // static, 0.6 % dynamic. (The seed's similarity, epipolar_separation = false, on the same
+  // flight: object 186 / 1176 / 723, static surfaces only 80 % static, 19.8 % dynamic.)
+  // An object moving along a point's epipolar direction looks static: hence not all.
+  const double mover_total = static_cast<double>(on_mover[0] + on_mover[1] + on_mover[2]);
+  const double static_total = static_cast<double>(on_static[0] + on_static[1] + on_static[2]);
+  ASSERT_GT(mover_total, 100.0);  // the object was seen
+  EXPECT_GT(static_cast<double>(on_mover[1]), 0.5 * mover_total);     // mostly dynamic ...
+  EXPECT_LT(static_cast<double>(on_mover[0]), 0.3 * mover_total);     // ... rarely static
+  EXPECT_LT(static_cast<double>(on_static[1]), 0.02 * static_total);  // few false dynamic
   for (const auto& e : s.events) EXPECT_EQ(e.find("collision"), std::string::npos) << e;
 }
 
