@@ -122,7 +122,8 @@ Command add_report(CLI::App& app) {
   return [o, mission, tracks]() -> int {
     if (!mission->parsed()) return tracks();
     ReadCounts counts;
-    const nav::report::MissionLog log = read_mission(o->file, counts);
+    nav::report::MissionLog log = read_mission(o->file, counts);
+    nav::report::rebase_times(log);
     if (counts.states == 0) {
       throw usage_error(o->file + ": no vehicle/state messages; record the scenario with vehicle/state, "
                         "nav/diagnostics and vehicle/mission_event (deploy/uav_mission/launch.pbtxt does)");

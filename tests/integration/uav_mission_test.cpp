@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <thread>
 
 #include "common/dds/topics.hpp"
 #include "tests/support/process.hpp"
@@ -101,6 +102,41 @@ TEST_P(UavMissionGoal, IsReachedAndLandedOn) {
 INSTANTIATE_TEST_SUITE_P(Goals, UavMissionGoal,
                          ::testing::Values("wide_to_narrow_right", "wide_to_wide_left", "wide_straight",
                                            "far_narrow_right"));
+
+// The same scenario in real time (every service REALTIME, the dynamics paced by the wall
+// clock, no lockstep): for 25 s it keeps one state, one frame and one command per 40 ms,
+// takes off and takes the same decision at the narrow street as in lockstep.
+TEST(UavMission, InRealTimeItFliesAtOneTimesRealTimeAndDecidesAsInLockstep) {
+  Scenario s(kManifest, {"--arg", "dynamics=--set", "--arg", "dynamics=dds.time_mode=REALTIME", "--arg",
+                         "dynamics=--set", "--arg", "dynamics=lockstep_services=[]", "--arg", "camera_uav=--set",
+                         "--arg", "camera_uav=dds.time_mode=REALTIME", "--arg", "nav=--set", "--arg",
+                         "nav=dds.time_mode=REALTIME"});
+  ASSERT_TRUE(s.wait_for_output("navigator in control", 60s)) << s.output();
+  std::this_thread::sleep_for(25s);
+  EXPECT_EQ(s.stop(), 0) << s.output();
+  const std::string out = s.output();
+  s.expect_clean();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(argus-dynamics: (\d+) states, ([0-9.]+) s simulated in ([0-9.]+) s \(([0-9.]+)x real time\), 0 head states, (\d+) commands applied)")))
+      << out;
+  const int states = std::stoi(m[1]);
+  EXPECT_NEAR(std::stod(m[4]), 1.0, 0.05);   // paced by the wall clock
+  EXPECT_GT(states, 25 * 20);                // 25 Hz for at least 20 s
+  EXPECT_GE(std::stoi(m[5]), states - 5);    // the navigator answered (nearly) every state
+  std::string recording;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
+    if (e.path().filename() == "uav_mission.mcap") recording = e.path().string();
+  }
+  ASSERT_FALSE(recording.empty()) << out;
+  Process report(binary_path("argus"), {"report", "mission", recording});
+  ASSERT_EQ(report.wait(60s), 0) << report.err();
+  const std::string r = report.out();
+  EXPECT_EQ(r.rfind("result: timeout\n", 0), 0u) << r;  // stopped mid-flight
+  EXPECT_LT(field(r, "time_s"), 40.0) << r;            // times from the first state, not the epoch
+  ASSERT_TRUE(std::regex_search(r, m, std::regex(R"(at \(([0-9.]+), ([0-9.]+)\): left)")))
+      << "no left turn at the narrow street\n" << r;
+  EXPECT_NEAR(std::stod(m[1]), 24.2, 3.0) << r;  // lockstep: x = 24.2
+}
 
 TEST(UavMission, AnUnknownGoalNameIsAClearStartUpError) {
   Scenario s(kManifest, {"--arg", "nav=--goal-name=atlantis"});

@@ -55,6 +55,15 @@ const char* to_string(Result r) {
   return "timeout";
 }
 
+void rebase_times(MissionLog& log) {
+  if (log.states.empty()) return;
+  const double t0 = log.states.front().t_s;
+  for (auto& x : log.states) x.t_s -= t0;
+  for (auto& x : log.phases) x.t_s -= t0;
+  for (auto& x : log.junctions) x.t_s -= t0;
+  for (auto& x : log.events) x.t_s -= t0;
+}
+
 MissionSummary summarize(const MissionLog& log, double land_radius_m) {
   MissionSummary s;
   for (size_t i = 1; i < log.states.size(); ++i) {

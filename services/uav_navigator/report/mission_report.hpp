@@ -73,6 +73,10 @@ struct MissionSummary {
   std::string collision;                  ///< what was hit
 };
 
+/// Makes every time relative to the first vehicle state: a lockstep run starts at 0 already;
+/// a real-time run carries wall-clock stamps. No states: unchanged.
+void rebase_times(MissionLog& log);
+
 /// Reached: landed (a landing event, or the navigator's goal event) within `land_radius_m`
 /// of the goal; collided: a collision event or a state marked collided; otherwise timeout.
 [[nodiscard]] MissionSummary summarize(const MissionLog& log, double land_radius_m = 1.0);
