@@ -116,8 +116,11 @@ SurveillanceNode::SurveillanceNode(const config::SurveillanceTrackerConfig& cfg,
       participant_(app::participant_options(cfg.dds(), domain, cfg.name())),
       status_(participant_, cfg.name(), cfg.dds().status_period_s()),
       // Lockstep: the master releases one frame at a time, but a deep queue costs nothing
-      // there. Real time: a few frames, the oldest dropped (and counted) if the tracker lags.
-      image_reader_(participant_, cfg.image_topic(), image_profile(cfg), dds::ReaderOptions{lockstep_ ? 4096u : 4u}),
+      // there. Real time with a lossless camera (every frame wanted): up to 256 frames queue
+      // behind a slow tracker (a debug or sanitizer build) before the oldest is dropped.
+      // Otherwise a few frames, the oldest dropped (and counted) if the tracker lags.
+      image_reader_(participant_, cfg.image_topic(), image_profile(cfg),
+                    dds::ReaderOptions{lockstep_ ? 4096u : image_profile(cfg) == qos::kLossless ? 256u : 4u}),
       tracks_writer_(participant_, cfg.tracks_topic(), lockstep_ ? qos::kLossless : qos::kStateStream),
       event_writer_(participant_, cfg.zone_event_topic(), qos::kLossless),
       steps_(participant_, cfg.name(), lockstep_) {

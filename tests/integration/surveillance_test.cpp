@@ -62,8 +62,9 @@ VtestRun run_scenario(double rate_hz, int frames) {
 
 TEST(SurveillanceVtest, TheWholeVideoOverDdsGivesPersistentTracksAndAReport) {
   if (!fs::exists(kVideo)) GTEST_SKIP() << kVideo << " not found (install opencv-doc)";
-  // 795 frames at 40 Hz instead of the video's 10: 20 s; the tracker keeps up (< 2 ms a frame).
-  const VtestRun run = run_scenario(40.0, 0);
+  // 795 frames at 20 Hz instead of the video's 10: 40 s; the tracker keeps up (< 2 ms a frame
+  // here, about 40 ms in a sanitizer build).
+  const VtestRun run = run_scenario(20.0, 0);
   ASSERT_EQ(run.exit, 0) << run.output;
   ASSERT_FALSE(run.recording.empty()) << run.output;
   EXPECT_NE(run.output.find("argus-surveillance: 795 frames tracked"), std::string::npos) << run.output;
@@ -118,7 +119,7 @@ std::string replay_through_tracker(const std::string& recording) {
 
 TEST(SurveillanceReplay, ReplayingARecordedCameraTwiceGivesIdenticalTracks) {
   if (!fs::exists(kVideo)) GTEST_SKIP() << kVideo << " not found (install opencv-doc)";
-  const VtestRun run = run_scenario(40.0, 300);
+  const VtestRun run = run_scenario(20.0, 300);
   ASSERT_EQ(run.exit, 0) << run.output;
   ASSERT_FALSE(run.recording.empty()) << run.output;
   const std::string a = replay_through_tracker(run.recording);
