@@ -1,0 +1,14 @@
+#include "services/binocular_tracker/core/image_check.hpp"
+
+namespace argus::gaze {
+
+Status check_image(const cv::Mat& image) {
+  if (image.empty()) return Status::kEmptyInput;
+  const int depth = image.depth(), channels = image.channels();
+  if (depth != CV_8U && depth != CV_16U && depth != CV_32F) return Status::kDegenerate;
+  if (channels != 1 && channels != 3 && channels != 4) return Status::kDegenerate;
+  if (depth == CV_32F && !cv::checkRange(image)) return Status::kNonFinite;
+  return Status::kOk;
+}
+
+}  // namespace argus::gaze
