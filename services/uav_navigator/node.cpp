@@ -123,6 +123,21 @@ ego::EgomotionSensorsParams egomotion_params(const config::UavNavigatorConfig& c
   return p;
 }
 
+// The camera's mount on the body from its world pose and the vehicle state of the same stamp,
+// T_body_camera = T_world_body⁻¹ · T_world_camera (camera frame x right, y down, z forward):
+// mount_forward_m along body x, pitch_down_rad of the optical axis below body x. The
+// egomotion_sensors strategy levels its sensors with it (seed 000 §6.2); false when either
+// pose is not finite.
+bool mount_of(const msg::CameraInfo& info, const msg::VehicleState& state, ForwardCamera& camera) {
+  const Eigen::Isometry3d T_body_camera =
+      convert::from_msg(state.T_world_body()).inverse() * convert::from_msg(info.T_world_camera());
+  const Eigen::Vector3d axis = T_body_camera.linear().col(2);  // optical axis in the body frame
+  if (!T_body_camera.matrix().allFinite() || !(axis.head<2>().norm() > 0.0)) return false;
+  camera.mount_forward_m = T_body_camera.translation().x();
+  camera.pitch_down_rad = std::atan2(-axis.z(), axis.head<2>().norm());
+  return true;
+}
+
 bool view_of(const msg::VehicleState& s, VehicleView& out) {
   out.stamp_ns = s.header().stamp_ns();
   const auto& t = s.T_world_body().position_m();
@@ -404,7 +419,22 @@ NavSummary NavNode::run() {
         c.fy = info.fy_px();
         c.cx = info.cx_px();
         c.cy = info.cy_px();
+        if (camera_) {
+          c.mount_forward_m = camera_->mount_forward_m;
+          c.pitch_down_rad = camera_->pitch_down_rad;
+        }
         camera_ = c;
+        if (!mount_known_) mount_info_ = info;
+      }
+    }
+    // The mount once, from the first camera_info whose state is here (same stamp).
+    if (!mount_known_ && mount_info_ && camera_) {
+      const auto st = states_.find(mount_info_->header().stamp_ns());
+      if (st != states_.end() && mount_of(*mount_info_, st->second, *camera_)) {
+        mount_known_ = true;
+        ARGUS_INFO("camera mount from camera_info: " << fixed(camera_->mount_forward_m, 2) << " m forward, pitched "
+                                                     << fixed(camera_->pitch_down_rad * 57.29577951308232, 1)
+                                                     << " deg down");
       }
     }
     // Wait on what the oldest frame lacks: a new frame, or the state of the frame waiting

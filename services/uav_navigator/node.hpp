@@ -79,6 +79,8 @@ class NavNode {
   std::unique_ptr<FlowJunction> flow_junction_;       // strategy FLOW_JUNCTION
   std::unique_ptr<ego::EgomotionSensors> egomotion_;  // strategy EGOMOTION_SENSORS
   std::optional<ForwardCamera> camera_;               // from camera_info
+  std::optional<msg::CameraInfo> mount_info_;         // a camera_info waiting for its state
+  bool mount_known_ = false;                          // camera_ has the mount (mount_of)
   dds::Participant participant_;
   dds::StatusPublisher status_;
   dds::Reader<msg::ImagePubSubType> image_reader_;

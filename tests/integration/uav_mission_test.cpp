@@ -138,6 +138,33 @@ TEST(UavMission, InRealTimeItFliesAtOneTimesRealTimeAndDecidesAsInLockstep) {
   EXPECT_NEAR(std::stod(m[1]), 24.2, 3.0) << r;  // lockstep: x = 24.2
 }
 
+// The egomotion_sensors strategy (seed 000) over DDS: deploy/uav_course flies the obstacle
+// course (pillars, the 3 m ceiling section, the frontal obstacle, the object crossing at
+// 1.2 m/s) to its far end. The navigator takes the camera's mount from camera_info.
+TEST(UavCourse, EgomotionSensorsFliesTheObstacleCourseToItsEnd) {
+  Scenario s(std::string(ARGUS_SOURCE_DIR) + "/deploy/uav_course/launch.pbtxt");
+  const auto code = s.wait_exit(300s);
+  const std::string out = s.output();
+  s.expect_clean();
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("camera mount from camera_info: 0.20 m forward, pitched 5.0 deg down"), std::string::npos) << out;
+  EXPECT_EQ(out.find("collision"), std::string::npos) << out;
+  std::string recording;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
+    if (e.path().filename() == "uav_course.mcap") recording = e.path().string();
+  }
+  ASSERT_FALSE(recording.empty()) << out;
+  const std::string picture = temp_dir() + "/course.png";
+  Process report(binary_path("argus"), {"report", "mission", recording, "-o", picture, "--world",
+                                        std::string(ARGUS_SOURCE_DIR) + "/deploy/uav_course/world.pbtxt"});
+  ASSERT_EQ(report.wait(60s), 0) << report.err();
+  const std::string r = report.out();
+  EXPECT_EQ(r.rfind("result: reached\n", 0), 0u) << r;
+  EXPECT_LT(field(r, "landing_error_m"), 1.0) << r;
+  EXPECT_NE(r.find("strategy: egomotion_sensors"), std::string::npos) << r;
+  EXPECT_TRUE(std::filesystem::exists(picture)) << picture;
+}
+
 TEST(UavMission, AnUnknownGoalNameIsAClearStartUpError) {
   Scenario s(kManifest, {"--arg", "nav=--goal-name=atlantis"});
   const auto code = s.wait_exit(60s);
