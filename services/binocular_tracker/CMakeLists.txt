@@ -14,7 +14,8 @@ add_library(gaze_core STATIC
   core/lens.cpp
   core/cross_check.cpp
   core/gaze_state.cpp
-  core/params.cpp)
+  core/params.cpp
+  core/gaze_tracker.cpp)
 target_include_directories(gaze_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gaze_core PUBLIC argus_vision argus_estimation argus_kinematics dynamics_core
   argus_core Eigen3::Eigen ${OpenCV_LIBS})
@@ -22,4 +23,19 @@ argus_warnings(gaze_core)
 
 if(ARGUS_BUILD_TESTS)
   add_subdirectory(core/test)
+endif()
+
+# The gaze loop in one process (plaza world + head plant + GazeTracker), no DDS: for the
+# closed-loop tests of issue 9 and tuning (gaze_closed_loop_tool, not installed).
+add_library(gaze_closed_loop STATIC offline/gaze_closed_loop.cpp)
+target_include_directories(gaze_closed_loop PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_closed_loop PUBLIC gaze_core argus_world)
+argus_warnings(gaze_closed_loop)
+
+add_executable(gaze_closed_loop_tool offline/gaze_closed_loop_tool.cpp)
+target_link_libraries(gaze_closed_loop_tool PRIVATE gaze_closed_loop)
+argus_warnings(gaze_closed_loop_tool)
+
+if(ARGUS_BUILD_TESTS)
+  add_subdirectory(offline/test)
 endif()
