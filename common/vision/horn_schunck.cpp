@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -14,10 +16,14 @@
 #if defined(__SSE__)
 #include <xmmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
 
-// The sweep kernel is compiled three times on x86-64 (x86-64-v4 = AVX-512, v3 = AVX2+FMA, and
-// baseline SSE2) and picked at load time, so that the library runs on any x86-64 and uses the
-// widest vectors the CPU has (measured: v4 4.7 ms, v3 6.4 ms per 100 sweeps of 320x240).
+// The reference kernel sweep_row() is compiled three times on x86-64 (x86-64-v4 = AVX-512,
+// v3 = AVX2+FMA, and baseline SSE2) and picked at load time, as it was when it was the fast
+// path; its clones' roundings define the result, and the fast kernels (horn_schunck_sweep.inc)
+// follow the clone the CPU picks.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define ARGUS_HS_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
@@ -45,11 +51,20 @@ cv::Mat presmooth(const cv::Mat& grey, float sigma) {
   return out;
 }
 
+// presmooth() into `out` (reused when the size is the same); returns the frame to use.
+const cv::Mat& presmooth(const cv::Mat& grey, float sigma, cv::Mat& out) {
+  if (sigma <= 0.0f) return grey;
+  cv::GaussianBlur(grey, out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  return out;
+}
+
 // Eqs. (15)-(17) on two grey CV_32FC1 frames of the same size (row i+1 and column j+1
-// clamped at the last row/column).
-HsDerivatives derivatives_f32(const cv::Mat& a, const cv::Mat& b) {
+// clamped at the last row/column), into `d` (its planes reused when the size is the same).
+void derivatives_f32(const cv::Mat& a, const cv::Mat& b, HsDerivatives& d) {
   const int h = a.rows, w = a.cols;
-  HsDerivatives d{cv::Mat(h, w, CV_32F), cv::Mat(h, w, CV_32F), cv::Mat(h, w, CV_32F)};
+  d.ix.create(h, w, CV_32F);
+  d.iy.create(h, w, CV_32F);
+  d.it.create(h, w, CV_32F);
   for (int i = 0; i < h; ++i) {
     const int i1 = std::min(i + 1, h - 1);
     const float* a0 = a.ptr<float>(i);
@@ -70,12 +85,40 @@ HsDerivatives derivatives_f32(const cv::Mat& a, const cv::Mat& b) {
       it[j] = 0.25f * ((b0[j] - a0[j]) + (b1[j] - a1[j]) + (b0[j1] - a0[j1]) + (b1[j1] - a1[j1]));
     }
   }
+}
+
+HsDerivatives derivatives_f32(const cv::Mat& a, const cv::Mat& b) {
+  HsDerivatives d;
+  derivatives_f32(a, b, d);
   return d;
 }
 
 // Per-cell constants of eqs. (22)-(23), so that a sweep is
 //   t = cx·ū + cy·v̄ + ct,  u' = ū - Ix·t,  v' = v̄ - Iy·t
-// with cx = Ix/D, cy = Iy/D, ct = It/D and D = α² + Ix² + Iy². Five planes in one buffer.
+// with cx = Ix/D, cy = Iy/D, ct = It/D and D = α² + Ix² + Iy², for row i of the derivatives.
+// One function for both schedules below, so that both round D alike.
+[[gnu::noinline]] void coefficient_row(const HsDerivatives& d, int i, float alpha, float* ix_o, float* iy_o,
+                                       float* cx_o, float* cy_o, float* ct_o) {
+  const float a2 = alpha * alpha;
+  const float* ix = d.ix.ptr<float>(i);
+  const float* iy = d.iy.ptr<float>(i);
+  const float* it = d.it.ptr<float>(i);
+  for (int j = 0; j < d.ix.cols; ++j) {
+    const float den = a2 + ix[j] * ix[j] + iy[j] * iy[j];
+    ix_o[j] = ix[j];
+    iy_o[j] = iy[j];
+    cx_o[j] = ix[j] / den;
+    cy_o[j] = iy[j] / den;
+    ct_o[j] = it[j] / den;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reference schedule: whole sweeps one after another, each row by sweep_row(). This is the
+// previous implementation's kernel, unchanged (hs_iterate() must keep returning its result bit
+// for bit); hs_iterate_reference() runs it.
+
+// Five planes in one buffer.
 struct Coefficients {
   int w = 0, h = 0;
   const float* ix = nullptr;
@@ -101,21 +144,9 @@ Coefficients make_coefficients(const HsDerivatives& d, float alpha, std::vector<
   c.cx = cx_o;
   c.cy = cy_o;
   c.ct = ct_o;
-  const float a2 = alpha * alpha;
   for (int i = 0; i < c.h; ++i) {
-    const float* ix = d.ix.ptr<float>(i);
-    const float* iy = d.iy.ptr<float>(i);
-    const float* it = d.it.ptr<float>(i);
     const std::size_t o = static_cast<std::size_t>(i) * static_cast<std::size_t>(c.w);
-    for (int j = 0; j < c.w; ++j) {
-      const float den = a2 + ix[j] * ix[j] + iy[j] * iy[j];
-      const auto k = o + static_cast<std::size_t>(j);
-      ix_o[k] = ix[j];
-      iy_o[k] = iy[j];
-      cx_o[k] = ix[j] / den;
-      cy_o[k] = iy[j] / den;
-      ct_o[k] = it[j] / den;
-    }
+    coefficient_row(d, i, alpha, ix_o + o, iy_o + o, cx_o + o, cy_o + o, ct_o + o);
   }
   return c;
 }
@@ -159,7 +190,8 @@ inline void sweep_cell(const RowIn& in, const RowCoef& c, float* uo, float* vo, 
 // One row of one sweep: seed 002 eqs. (22)-(23). First the vertical neighbour sums
 // (row above + row below) into `vs` (2w floats of scratch), which the edge and corner terms of
 // the average share; then the update. Both loops have no branches and no aliasing, so that the
-// compiler vectorises them.
+// compiler vectorises them. (Which products the compiler fuses into FMAs, and where, defines
+// the roundings that horn_schunck_sweep.inc reproduces: keep this function as it is.)
 ARGUS_HS_CLONES
 void sweep_row(const RowIn& in, const RowCoef& c, float* __restrict uo, float* __restrict vo,
                float* __restrict vs, int w, bool classic) {
@@ -216,58 +248,6 @@ float max_change(const float* __restrict a, const float* __restrict b, const flo
   return m;
 }
 
-// Sweeps at most this many iterations per pass of the band over the image. The band holds
-// 3 rows of u and v per level in flight plus `kMaxBlock` rows of coefficients: for a 320-wide
-// image about 60 kB, which stays in the L2 cache while the band moves down.
-constexpr int kMaxBlock = 10;
-
-// `levels` sweeps in one pass (temporal blocking): level l computes row s - l + 1 at step s,
-// from the three rows of level l - 1 around it, which that level computed in this or earlier
-// steps. Level 0 is (su, sv), level `levels` is written to (du, dv), the levels in between
-// live in rings of three rows. Returns the largest change of the last sweep if `measure`.
-float blocked_sweeps(const Coefficients& c, const float* su, const float* sv, float* du, float* dv,
-                     int levels, bool classic, bool measure, std::vector<float>& ring) {
-  const int w = c.w, h = c.h;
-  const auto wz = static_cast<std::size_t>(w);
-  const std::size_t ring_level = 6 * wz;  // 3 rows of u, then 3 rows of v
-  // Level 0 of the ring is unused by the levels: it holds the 2w floats of sweep_row scratch.
-  if (ring.size() < ring_level * static_cast<std::size_t>(levels)) {
-    ring.resize(ring_level * static_cast<std::size_t>(levels));
-  }
-  float* scratch = ring.data();
-  auto u_row = [&](int level, int row) -> float* {
-    row = std::clamp(row, 0, h - 1);
-    const std::size_t r = static_cast<std::size_t>(row);
-    if (level == 0) return const_cast<float*>(su) + r * wz;
-    if (level == levels) return du + r * wz;
-    return ring.data() + ring_level * static_cast<std::size_t>(level) + (r % 3) * wz;
-  };
-  auto v_row = [&](int level, int row) -> float* {
-    row = std::clamp(row, 0, h - 1);
-    const std::size_t r = static_cast<std::size_t>(row);
-    if (level == 0) return const_cast<float*>(sv) + r * wz;
-    if (level == levels) return dv + r * wz;
-    return ring.data() + ring_level * static_cast<std::size_t>(level) + 3 * wz + (r % 3) * wz;
-  };
-  float change = 0.0f;
-  for (int s = 0; s < h + levels - 1; ++s) {
-    for (int l = 1; l <= levels; ++l) {
-      const int i = s - l + 1;
-      if (i < 0) break;  // the higher levels have not started yet
-      if (i >= h) continue;
-      const std::size_t o = static_cast<std::size_t>(i) * wz;
-      const RowIn in{u_row(l - 1, i - 1), u_row(l - 1, i), u_row(l - 1, i + 1),
-                     v_row(l - 1, i - 1), v_row(l - 1, i), v_row(l - 1, i + 1)};
-      const RowCoef co{c.ix + o, c.iy + o, c.cx + o, c.cy + o, c.ct + o};
-      float* uo = u_row(l, i);
-      float* vo = v_row(l, i);
-      sweep_row(in, co, uo, vo, scratch, w, classic);
-      if (measure && l == levels) change = std::max(change, max_change(uo, in.um, vo, in.vm, w));
-    }
-  }
-  return change;
-}
-
 // Flushes denormal floats to zero while it lives (x86 MXCSR FTZ and DAZ bits), restoring the
 // caller's mode after. The flow far from any gradient decays towards zero over the sweeps and
 // would otherwise pass through denormals, which cost ~100x per operation on x86. Changes results
@@ -290,6 +270,362 @@ void require_plane(const cv::Mat& m, const cv::Mat& like, const char* what) {
   }
 }
 
+void check_iterate_args(const HsDerivatives& d, const cv::Mat& u, const cv::Mat& v, const HornSchunckParams& params) {
+  check_params(params);
+  if (d.ix.empty() || d.ix.type() != CV_32FC1 || d.iy.size() != d.ix.size() ||
+      d.it.size() != d.ix.size() || d.iy.type() != CV_32FC1 || d.it.type() != CV_32FC1) {
+    throw usage_error("hs_iterate: the derivatives must be three CV_32FC1 planes of one size");
+  }
+  require_plane(u, d.ix, "u");
+  require_plane(v, d.ix, "v");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fast schedule. Temporal blocking: `levels` sweeps in one pass of a band of rows down the
+// image (a wavefront: at each step every level computes a few rows, just above those the level
+// below has just computed), so that the band's rows and coefficients are still in the cache for
+// the next sweep instead of a whole image being streamed per sweep. A cell of sweep n still
+// comes from the cells of sweep n - 1 only (Jacobi), so that the order changes nothing. Each row
+// is computed by sweep() of horn_schunck_sweep.inc, one instruction set per CPU, with the
+// operations of sweep_row(): the same values from the same inputs.
+
+// One row of one sweep: rows i - 1, i, i + 1 of the previous sweep (clamped at the border),
+// the coefficients of row i, the output row i. Every row starts on a 64-byte boundary, and the
+// flow rows have kRowPad floats of padding before them and after their last vector (see
+// padded_row()).
+struct SweepRow {
+  const float* uu;
+  const float* um;
+  const float* ud;
+  const float* vu;
+  const float* vm;
+  const float* vd;
+  const float* ix;
+  const float* iy;
+  const float* cx;
+  const float* cy;
+  const float* ct;
+  float* uo;
+  float* vo;
+};
+
+constexpr int kRowPad = 16;  // floats: one 64-byte line, the widest vector
+
+// Floats from one flow row to the next: the row rounded up to whole vectors plus the padding,
+// which serves as the padding after this row and before the next (buffers start with one more).
+std::size_t padded_row(int w) {
+  return (static_cast<std::size_t>(w) + 15) / 16 * 16 + static_cast<std::size_t>(kRowPad);
+}
+
+// The first 64-byte boundary in `storage`, grown (with zeros) to hold `n` floats from there.
+// Padding keeps whatever finite values a previous frame's sweeps left in it.
+float* aligned_floats(std::vector<float>& storage, std::size_t n) {
+  if (storage.size() < n + 16) storage.resize(n + 16);
+  const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
+  return storage.data() + ((64 - address % 64) % 64) / sizeof(float);
+}
+
+// The SIMD kernels reproduce sweep_row() as GCC 12 compiles it with -O3 -ffp-contract=fast, the
+// flags CMakeLists.txt gives this file outside Debug builds. Without optimisation GCC fuses no
+// products at all, and another compiler may vectorise (and fuse) differently: pick_kernel()
+// checks the kernel against sweep_row() before it uses it.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ARGUS_HS_X86_KERNELS 1
+
+// The three instruction sets of sweep_row()'s clones, each with the loop widths GCC 12 gave
+// that clone (read from its machine code; horn_schunck_test checks the result against
+// hs_iterate_reference() bit for bit).
+namespace avx512 {
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v4")
+struct V {
+  using T = __m512;
+  using Mask = __mmask16;
+  static constexpr int kLanes = 16;
+  // valignd costs one shuffle where an unaligned 64-byte load would read two cache lines.
+  static constexpr bool kShift = true;
+  static T load(const float* p) { return _mm512_load_ps(p); }
+  static T loadu(const float* p) { return _mm512_loadu_ps(p); }
+  static void store(float* p, T a) { _mm512_store_ps(p, a); }
+  static T set1(float x) { return _mm512_set1_ps(x); }
+  static T add(T a, T b) { return _mm512_add_ps(a, b); }
+  static T mul(T a, T b) { return _mm512_mul_ps(a, b); }
+  static T fma(T a, T b, T c) { return _mm512_fmadd_ps(a, b, c); }
+  static T fnma(T a, T b, T c) { return _mm512_fnmadd_ps(a, b, c); }
+  static T select(Mask m, T a, T b) { return _mm512_mask_blend_ps(m, a, b); }
+  static Mask lane_range(int first, int end) {  // 0 <= first <= end <= 16
+    return static_cast<Mask>(((1u << end) - 1u) & ~((1u << first) - 1u));
+  }
+  // (The masked form with all lanes set: the plain one trips GCC 12's -Wmaybe-uninitialized
+  // on its undefined source operand.)
+  static T shift_in_prev(T c, T p) {
+    const __m512i ci = _mm512_castps_si512(c);
+    return _mm512_castsi512_ps(_mm512_mask_alignr_epi32(ci, 0xFFFF, ci, _mm512_castps_si512(p), 15));
+  }
+  static T shift_in_next(T c, T n) {
+    const __m512i ni = _mm512_castps_si512(n);
+    return _mm512_castsi512_ps(_mm512_mask_alignr_epi32(ni, 0xFFFF, ni, _mm512_castps_si512(c), 1));
+  }
+};
+constexpr bool kFused = true;
+constexpr int kOldMain = 16, kOldTail = 8;
+#include "common/vision/horn_schunck_sweep.inc"
+#pragma GCC pop_options
+}  // namespace avx512
+
+namespace avx2 {
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v3")
+struct V {
+  using T = __m256;
+  using Mask = __m256;
+  static constexpr int kLanes = 8;
+  // A shift across the two halves takes two shuffles, an unaligned load one load.
+  static constexpr bool kShift = false;
+  static T load(const float* p) { return _mm256_load_ps(p); }
+  static T loadu(const float* p) { return _mm256_loadu_ps(p); }
+  static void store(float* p, T a) { _mm256_store_ps(p, a); }
+  static T set1(float x) { return _mm256_set1_ps(x); }
+  static T add(T a, T b) { return _mm256_add_ps(a, b); }
+  static T mul(T a, T b) { return _mm256_mul_ps(a, b); }
+  static T fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
+  static T fnma(T a, T b, T c) { return _mm256_fnmadd_ps(a, b, c); }
+  static T select(Mask m, T a, T b) { return _mm256_blendv_ps(a, b, m); }
+  static Mask lane_range(int first, int end) {
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i in = _mm256_and_si256(_mm256_cmpgt_epi32(lane, _mm256_set1_epi32(first - 1)),
+                                        _mm256_cmpgt_epi32(_mm256_set1_epi32(end), lane));
+    return _mm256_castsi256_ps(in);
+  }
+  static T shift_in_prev(T c, T) { return c; }  // not used (kShift false)
+  static T shift_in_next(T c, T) { return c; }
+};
+constexpr bool kFused = true;
+constexpr int kOldMain = 8, kOldTail = 4;
+#include "common/vision/horn_schunck_sweep.inc"
+#pragma GCC pop_options
+}  // namespace avx2
+
+// Baseline x86-64: no FMA, so no fused products and no pair cells.
+namespace sse2 {
+struct V {
+  using T = __m128;
+  using Mask = __m128;
+  static constexpr int kLanes = 4;
+  static constexpr bool kShift = false;
+  static T load(const float* p) { return _mm_load_ps(p); }
+  static T loadu(const float* p) { return _mm_loadu_ps(p); }
+  static void store(float* p, T a) { _mm_store_ps(p, a); }
+  static T set1(float x) { return _mm_set1_ps(x); }
+  static T add(T a, T b) { return _mm_add_ps(a, b); }
+  static T mul(T a, T b) { return _mm_mul_ps(a, b); }
+  static T fma(T a, T b, T c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
+  static T fnma(T a, T b, T c) { return _mm_sub_ps(c, _mm_mul_ps(a, b)); }
+  static T select(Mask m, T a, T b) { return _mm_or_ps(_mm_and_ps(m, b), _mm_andnot_ps(m, a)); }
+  static Mask lane_range(int first, int end) {
+    const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+    const __m128i in = _mm_and_si128(_mm_cmpgt_epi32(lane, _mm_set1_epi32(first - 1)),
+                                     _mm_cmpgt_epi32(_mm_set1_epi32(end), lane));
+    return _mm_castsi128_ps(in);
+  }
+  static T shift_in_prev(T c, T) { return c; }  // not used (kShift false)
+  static T shift_in_next(T c, T) { return c; }
+};
+constexpr bool kFused = false;
+constexpr int kOldMain = 4, kOldTail = 2;
+#include "common/vision/horn_schunck_sweep.inc"
+}  // namespace sse2
+#endif
+
+using SweepFn = void (*)(const SweepRow&, int w, bool classic, float* scratch);
+
+// The rows through sweep_row() itself: where no SIMD kernel gives its result (other CPUs or
+// compilers, unoptimised builds).
+void sweep_portable(const SweepRow& r, int w, bool classic, float* scratch) {
+  const RowIn in{r.uu, r.um, r.ud, r.vu, r.vm, r.vd};
+  const RowCoef c{r.ix, r.iy, r.cx, r.cy, r.ct};
+  sweep_row(in, c, r.uo, r.vo, scratch, w, classic);
+}
+
+// True if `sweep` gives sweep_row()'s floats on rows of pseudo-random values, for every width
+// up to 3 vectors of 16 and a few more (every remainder of the loop widths, rows shorter than a
+// vector), both means. Which product the compiled sweep_row() fuses, and where, depends on the
+// width alone, so that a kernel that models it wrongly differs on nearly every such row.
+bool gives_reference_floats(SweepFn sweep) {
+  constexpr int kMaxWidth = 50;
+  const std::size_t rs = padded_row(kMaxWidth);
+  std::vector<float> storage;
+  float* base = aligned_floats(storage, 16 * rs + kRowPad) + kRowPad;
+  auto row = [&](int k) { return base + static_cast<std::size_t>(k) * rs; };
+  std::uint32_t state = 12345u;
+  for (int k = 0; k < 11; ++k) {
+    for (std::size_t j = 0; j < rs - kRowPad; ++j) {
+      state = state * 1664525u + 1013904223u;  // LCG: values in [-1, 1)
+      row(k)[j] = static_cast<float>(static_cast<std::int32_t>(state)) * (1.0f / 2147483648.0f);
+    }
+  }
+  std::vector<float> scratch(2 * kMaxWidth);
+  const FlushDenormals ftz;
+  for (int w = 1; w <= kMaxWidth; ++w) {
+    for (const bool classic : {true, false}) {
+      const SweepRow fast{row(0), row(1), row(2), row(3), row(4), row(5), row(6), row(7), row(8), row(9), row(10),
+                          row(11), row(12)};
+      SweepRow ref = fast;
+      ref.uo = row(13);
+      ref.vo = row(14);
+      sweep(fast, w, classic, scratch.data());
+      sweep_portable(ref, w, classic, scratch.data());
+      const auto n = static_cast<std::size_t>(w) * sizeof(float);
+      if (std::memcmp(fast.uo, ref.uo, n) != 0 || std::memcmp(fast.vo, ref.vo, n) != 0) return false;
+    }
+  }
+  return true;
+}
+
+struct Kernel {
+  SweepFn sweep;
+  const char* name;
+};
+
+// The kernel for this CPU, chosen as the loader chose sweep_row()'s clone, if it gives
+// sweep_row()'s result; else the one without FMA (what unoptimised builds of sweep_row() do),
+// if that gives it; else sweep_row() itself.
+Kernel pick_kernel() {
+#if defined(ARGUS_HS_X86_KERNELS)
+  __builtin_cpu_init();
+  const Kernel plain{[](const SweepRow& r, int w, bool classic, float*) { sse2::sweep(r, w, classic); }, "sse2"};
+  Kernel simd = plain;
+  if (__builtin_cpu_supports("x86-64-v4")) {
+    simd = {[](const SweepRow& r, int w, bool classic, float*) { avx512::sweep(r, w, classic); }, "avx512"};
+  } else if (__builtin_cpu_supports("x86-64-v3")) {
+    simd = {[](const SweepRow& r, int w, bool classic, float*) { avx2::sweep(r, w, classic); }, "avx2"};
+  }
+  if (gives_reference_floats(simd.sweep)) return simd;
+  if (gives_reference_floats(plain.sweep)) return plain;
+#endif
+  return {sweep_portable, "reference"};
+}
+
+const Kernel& kernel() {
+  static const Kernel k = pick_kernel();
+  return k;
+}
+
+// Sweeps in one pass of the band, and rows each level advances per step of the band. A level's
+// block of kStepRows rows reads the block the level below has just written and, but for one
+// row, the coefficient rows that level has just read, so that consecutive levels work in the
+// L1 cache; the band (kStepRows + 2 rows of u and v per level) stays in L2.
+constexpr int kMaxBlock = 16;
+constexpr int kStepRows = 3;
+
+// u and v on the cell grid in padded rows; row i of u at u + i * stride.
+struct Planes {
+  float* u = nullptr;
+  float* v = nullptr;
+  std::size_t stride = 0;
+};
+
+// The coefficients row by row: row i is [ix | iy | cx | cy | ct], each `stride` floats (the row
+// rounded up to whole vectors), so that a row's five planes are one stream in memory.
+struct RowCoefficients {
+  int w = 0, h = 0;
+  std::size_t stride = 0;
+  const float* data = nullptr;
+  [[nodiscard]] const float* row(int i) const { return data + static_cast<std::size_t>(i) * 5 * stride; }
+};
+
+RowCoefficients make_row_coefficients(const HsDerivatives& d, float alpha, std::vector<float>& storage) {
+  RowCoefficients c;
+  c.w = d.ix.cols;
+  c.h = d.ix.rows;
+  c.stride = (static_cast<std::size_t>(c.w) + 15) / 16 * 16;
+  float* base = aligned_floats(storage, 5 * c.stride * static_cast<std::size_t>(c.h));
+  c.data = base;
+  const auto wz = static_cast<std::size_t>(c.w);
+  for (int i = 0; i < c.h; ++i) {
+    float* o = base + static_cast<std::size_t>(i) * 5 * c.stride;
+    coefficient_row(d, i, alpha, o, o + c.stride, o + 2 * c.stride, o + 3 * c.stride, o + 4 * c.stride);
+    // Zeros after the row, where the last vector computes cells that are never used: there the
+    // sweep is a plain average and stays finite.
+    for (std::size_t k = 0; k < 5; ++k) std::fill(o + k * c.stride + wz, o + (k + 1) * c.stride, 0.0f);
+  }
+  return c;
+}
+
+// `levels` sweeps from `src` to `dst`. Level 0 is src, level `levels` is dst, the levels in
+// between live in rings of kStepRows + 2 rows in `ring_storage`. Returns the largest change of
+// the last sweep if `measure`.
+float blocked_sweeps(const RowCoefficients& c, const Planes& src, const Planes& dst, int levels, bool classic,
+                     bool measure, std::vector<float>& ring_storage, SweepFn sweep) {
+  const int w = c.w, h = c.h;
+  constexpr int kRing = kStepRows + 2;  // the rows a level's block needs from the level below
+  const std::size_t rs = padded_row(w);
+  const std::size_t ring_level = 2 * kRing * rs;  // kRing rows of u, then kRing rows of v
+  // Level 0 of the ring is unused by the levels: it holds the 2w floats of sweep_row scratch.
+  float* ring = aligned_floats(ring_storage, kRowPad + ring_level * static_cast<std::size_t>(levels)) + kRowPad;
+  float* scratch = ring;
+  auto u_row = [&](int level, int row) -> float* {
+    const auto r = static_cast<std::size_t>(std::clamp(row, 0, h - 1));
+    if (level == 0) return src.u + r * src.stride;
+    if (level == levels) return dst.u + r * dst.stride;
+    return ring + ring_level * static_cast<std::size_t>(level) + (r % kRing) * rs;
+  };
+  auto v_row = [&](int level, int row) -> float* {
+    const auto r = static_cast<std::size_t>(std::clamp(row, 0, h - 1));
+    if (level == 0) return src.v + r * src.stride;
+    if (level == levels) return dst.v + r * dst.stride;
+    return ring + ring_level * static_cast<std::size_t>(level) + (kRing + r % kRing) * rs;
+  };
+  float change = 0.0f;
+  // Step s: level l computes rows (s + 1)·kStepRows - l - kStepRows + 1 .. (s + 1)·kStepRows - l,
+  // one row above the block of level l - 1, which it needs down to one row below its own.
+  for (int s = 0; s * kStepRows - levels < h - 1; ++s) {  // until level `levels` has done row h - 1
+    for (int l = 1; l <= levels; ++l) {
+      const int bottom = (s + 1) * kStepRows - l;
+      if (bottom < 0) break;  // the higher levels have not started yet
+      const int top = std::max(bottom - kStepRows + 1, 0);
+      for (int i = top; i <= std::min(bottom, h - 1); ++i) {
+        const float* co = c.row(i);
+        const SweepRow r{u_row(l - 1, i - 1), u_row(l - 1, i), u_row(l - 1, i + 1),
+                         v_row(l - 1, i - 1), v_row(l - 1, i), v_row(l - 1, i + 1),
+                         co, co + c.stride, co + 2 * c.stride, co + 3 * c.stride, co + 4 * c.stride,
+                         u_row(l, i), v_row(l, i)};
+        sweep(r, w, classic, scratch);
+        if (measure && l == levels) change = std::max(change, max_change(r.uo, r.um, r.vo, r.vm, w));
+      }
+    }
+  }
+  return change;
+}
+
+// The scratch of the calls that take none (horn_schunck() frame after frame, the pyramid's
+// levels and warps): kept per thread, so that they allocate nothing once the largest image has
+// been seen. Fresh pages can cost as much as the sweeps: on the machine flow_bench was tuned on,
+// a 320x240 call with this scratch made per call took 170-370 page faults and 2.5-4 ms more.
+struct ThreadScratch {
+  HsWorkspace iterate;
+  cv::Mat grey_a, grey_b, smooth_a, smooth_b, u, v;
+  HsDerivatives d;
+};
+
+// to_gray_f32() into `out` (reused when the size is the same) for 8-bit grey frames, what a
+// frame-by-frame caller passes; any other frame goes through to_gray_f32() itself.
+const cv::Mat& grey_frame(const cv::Mat& image, const char* what, cv::Mat& out) {
+  if (image.empty() || image.dims != 2 || image.type() != CV_8UC1) {
+    out = to_gray_f32(image, what);
+  } else {
+    image.convertTo(out, CV_32F);
+  }
+  return out;
+}
+
+ThreadScratch& thread_scratch() {
+  thread_local ThreadScratch s;
+  return s;
+}
+
+HsWorkspace& thread_workspace() { return thread_scratch().iterate; }
+
 }  // namespace
 
 HsDerivatives hs_derivatives(const cv::Mat& frame_a, const cv::Mat& frame_b) {
@@ -299,42 +635,79 @@ HsDerivatives hs_derivatives(const cv::Mat& frame_a, const cv::Mat& frame_b) {
   return derivatives_f32(a, b);
 }
 
-HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params) {
-  HsWorkspace ws;
-  return hs_iterate(d, u, v, params, ws);
-}
-
-HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params,
-                    HsWorkspace& ws) {
-  check_params(params);
-  if (d.ix.empty() || d.ix.type() != CV_32FC1 || d.iy.size() != d.ix.size() ||
-      d.it.size() != d.ix.size() || d.iy.type() != CV_32FC1 || d.it.type() != CV_32FC1) {
-    throw usage_error("hs_iterate: the derivatives must be three CV_32FC1 planes of one size");
-  }
-  require_plane(u, d.ix, "u");
-  require_plane(v, d.ix, "v");
+HsReport hs_iterate_reference(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params) {
+  check_iterate_args(d, u, v, params);
   HsReport report;
   if (params.iterations == 0) return report;
   const FlushDenormals ftz;
-  const Coefficients c = make_coefficients(d, params.alpha, ws.coefficients);
+  std::vector<float> storage;
+  const Coefficients c = make_coefficients(d, params.alpha, storage);
   const bool classic = params.average == LaplacianAverage::kHornSchunck;
-  // Ping-pong between (u, v) and one other pair; the rings of the band are allocated once.
-  const auto n = u.total();
-  if (ws.flow.size() < 2 * n) ws.flow.resize(2 * n);
-  float* src_u = u.ptr<float>();
-  float* src_v = v.ptr<float>();
-  float* dst_u = ws.flow.data();
-  float* dst_v = ws.flow.data() + n;
-  std::vector<float>& ring = ws.band;
+  const int w = c.w, h = c.h;
+  const auto wz = static_cast<std::size_t>(w);
+  cv::Mat un(u.size(), CV_32F), vn(v.size(), CV_32F);
+  std::vector<float> scratch(2 * wz);
+  for (int n = 1; n <= params.iterations; ++n) {
+    const bool at_check = params.tolerance > 0.0f && n % params.check_every == 0;
+    float change = 0.0f;
+    for (int i = 0; i < h; ++i) {
+      const int up = std::max(i - 1, 0), down = std::min(i + 1, h - 1);
+      const RowIn in{u.ptr<float>(up), u.ptr<float>(i), u.ptr<float>(down),
+                     v.ptr<float>(up), v.ptr<float>(i), v.ptr<float>(down)};
+      const std::size_t o = static_cast<std::size_t>(i) * wz;
+      const RowCoef co{c.ix + o, c.iy + o, c.cx + o, c.cy + o, c.ct + o};
+      sweep_row(in, co, un.ptr<float>(i), vn.ptr<float>(i), scratch.data(), w, classic);
+      if (at_check) change = std::max(change, max_change(un.ptr<float>(i), in.um, vn.ptr<float>(i), in.vm, w));
+    }
+    un.copyTo(u);
+    vn.copyTo(v);
+    report.iterations = n;
+    if (at_check) {
+      report.last_change_px = change;
+      if (change < params.tolerance) {
+        report.converged = true;
+        break;
+      }
+    }
+  }
+  return report;
+}
+
+HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params) {
+  return hs_iterate(d, u, v, params, thread_workspace());
+}
+
+const char* hs_sweep_kernel() { return kernel().name; }
+
+HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params,
+                    HsWorkspace& ws) {
+  check_iterate_args(d, u, v, params);
+  HsReport report;
+  if (params.iterations == 0) return report;
+  const SweepFn sweep = kernel().sweep;
+  const FlushDenormals ftz;
+  const RowCoefficients c = make_row_coefficients(d, params.alpha, ws.coefficients);
+  const bool classic = params.average == LaplacianAverage::kHornSchunck;
+  const int w = c.w, h = c.h;
+  const auto wz = static_cast<std::size_t>(w);
+  // Two pairs of padded planes to ping-pong between; (u, v) is copied in and out.
+  const std::size_t stride = padded_row(w);
+  const std::size_t plane = stride * static_cast<std::size_t>(h);
+  float* base = aligned_floats(ws.flow, kRowPad + 4 * plane) + kRowPad;
+  Planes src{base, base + plane, stride};
+  Planes dst{base + 2 * plane, base + 3 * plane, stride};
+  for (int i = 0; i < h; ++i) {
+    std::copy_n(u.ptr<float>(i), wz, src.u + static_cast<std::size_t>(i) * stride);
+    std::copy_n(v.ptr<float>(i), wz, src.v + static_cast<std::size_t>(i) * stride);
+  }
   const bool check = params.tolerance > 0.0f;
   int done = 0;
   while (done < params.iterations) {
     const int to_check = params.check_every - done % params.check_every;
     const int levels = std::min({kMaxBlock, params.iterations - done, to_check});
     const bool at_check = check && levels == to_check;
-    const float change = blocked_sweeps(c, src_u, src_v, dst_u, dst_v, levels, classic, at_check, ring);
-    std::swap(src_u, dst_u);
-    std::swap(src_v, dst_v);
+    const float change = blocked_sweeps(c, src, dst, levels, classic, at_check, ws.band, sweep);
+    std::swap(src, dst);
     done += levels;
     if (at_check) {
       report.last_change_px = change;
@@ -345,9 +718,9 @@ HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSc
     }
   }
   report.iterations = done;
-  if (src_u != u.ptr<float>()) {
-    std::copy(src_u, src_u + n, u.ptr<float>());
-    std::copy(src_v, src_v + n, v.ptr<float>());
+  for (int i = 0; i < h; ++i) {
+    std::copy_n(src.u + static_cast<std::size_t>(i) * stride, wz, u.ptr<float>(i));
+    std::copy_n(src.v + static_cast<std::size_t>(i) * stride, wz, v.ptr<float>(i));
   }
   return report;
 }
@@ -377,15 +750,19 @@ cv::Mat cells_to_pixels(const cv::Mat& u, const cv::Mat& v) {
 cv::Mat horn_schunck(const cv::Mat& frame_a, const cv::Mat& frame_b, const HornSchunckParams& params,
                      HsReport* report) {
   check_params(params);
-  const cv::Mat a = to_gray_f32(frame_a, "frame A");
-  const cv::Mat b = to_gray_f32(frame_b, "frame B");
+  ThreadScratch& s = thread_scratch();
+  const cv::Mat& a = grey_frame(frame_a, "frame A", s.grey_a);
+  const cv::Mat& b = grey_frame(frame_b, "frame B", s.grey_b);
   require_same_size(a, b, "frame A", "frame B");
-  const HsDerivatives d =
-      derivatives_f32(presmooth(a, params.presmooth_sigma), presmooth(b, params.presmooth_sigma));
-  cv::Mat u = cv::Mat::zeros(a.size(), CV_32F), v = cv::Mat::zeros(a.size(), CV_32F);
-  const HsReport r = hs_iterate(d, u, v, params);
+  derivatives_f32(presmooth(a, params.presmooth_sigma, s.smooth_a), presmooth(b, params.presmooth_sigma, s.smooth_b),
+                  s.d);
+  s.u.create(a.size(), CV_32F);
+  s.v.create(a.size(), CV_32F);
+  s.u.setTo(0);
+  s.v.setTo(0);
+  const HsReport r = hs_iterate(s.d, s.u, s.v, params, s.iterate);
   if (report != nullptr) *report = r;
-  return cells_to_pixels(u, v);
+  return cells_to_pixels(s.u, s.v);
 }
 
 namespace {
@@ -477,7 +854,7 @@ cv::Mat horn_schunck_pyramid(const cv::Mat& frame_a, const cv::Mat& frame_b, con
   }
   cv::Mat flow;
   cv::Mat u, v;
-  HsWorkspace ws;  // grows level by level, reused by every warp
+  HsWorkspace& ws = thread_workspace();  // reused by every level and warp
   for (int level = static_cast<int>(pa.size()) - 1; level >= 0; --level) {
     const auto l = static_cast<std::size_t>(level);
     if (flow.empty()) {

@@ -63,10 +63,20 @@ struct HsReport {
 /// Runs the iteration of eqs. (22)-(23) on `u`, `v` (CV_32FC1 on the cell grid, the start
 /// estimate on entry, usually zeros; the result on return). The border is replicated
 /// (Neumann). Optimised: several sweeps are done at once on a band of rows that moves down
-/// the image (temporal blocking), with no allocation per sweep; the result is that of plain
-/// sweeps one after another, up to float rounding.
+/// the image (temporal blocking), with explicit SIMD rows and no allocation per sweep; the
+/// result is bit for bit that of hs_iterate_reference().
 /// @throws argus::Error (kUsage) on bad params or if the sizes/types do not match.
 HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params);
+
+/// hs_iterate() as plain whole sweeps one after another, each row by the kernel of the first
+/// implementation; slower, and kept as the definition of hs_iterate()'s result (its tests
+/// compare every float). Same arguments, report and exceptions.
+HsReport hs_iterate_reference(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSchunckParams& params);
+
+/// The row kernel hs_iterate() uses in this build on this CPU: "avx512", "avx2", "sse2" (SIMD
+/// kernels, each used only where it gives hs_iterate_reference()'s floats) or "reference" (the
+/// first implementation's kernel in the banded schedule).
+[[nodiscard]] const char* hs_sweep_kernel();
 
 /// Scratch buffers of hs_iterate(), kept by a caller that runs it frame after frame so that
 /// nothing is allocated after the first frame (DESIGN §7). Contents are scratch; one per thread.
@@ -83,7 +93,9 @@ HsReport hs_iterate(const HsDerivatives& d, cv::Mat& u, cv::Mat& v, const HornSc
 [[nodiscard]] cv::Mat cells_to_pixels(const cv::Mat& u, const cv::Mat& v);
 
 /// Single-level Horn-Schunck flow from `frame_a` to `frame_b` (pixel-centred CV_32FC2).
-/// A flat image gives a zero field (no gradient, nothing to move).
+/// A flat image gives a zero field (no gradient, nothing to move). The scratch (workspace,
+/// derivatives, flow planes) is kept per thread, so that a caller running it frame after frame
+/// allocates only the returned field.
 /// @throws argus::Error (kUsage) on empty, NaN/Inf or differently sized frames, or bad params.
 [[nodiscard]] cv::Mat horn_schunck(const cv::Mat& frame_a, const cv::Mat& frame_b,
                                    const HornSchunckParams& params, HsReport* report = nullptr);

@@ -134,6 +134,15 @@ std::vector<cv::Point2f> select_points(const cv::Mat& image, const PointSelectio
 std::vector<TrackedPoint> track_points(const cv::Mat& frame_a, const cv::Mat& frame_b,
                                        const std::vector<cv::Point2f>& points,
                                        const LucasKanadeParams& params) {
+  // Fresh pyramids and buffers per call cost page faults (about 1.3 MB for two 320x240 frames
+  // with derivatives); kept per thread, they are made once.
+  thread_local LkWorkspace ws;
+  return track_points(frame_a, frame_b, points, params, ws);
+}
+
+std::vector<TrackedPoint> track_points(const cv::Mat& frame_a, const cv::Mat& frame_b,
+                                       const std::vector<cv::Point2f>& points,
+                                       const LucasKanadeParams& params, LkWorkspace& ws) {
   check_window(params.window_px, "track_points");
   if (params.max_level < 0) throw usage_error("track_points: max_level must be >= 0");
   if (params.max_iterations < 1) throw usage_error("track_points: max_iterations must be >= 1");
@@ -154,19 +163,23 @@ std::vector<TrackedPoint> track_points(const cv::Mat& frame_a, const cv::Mat& fr
   const cv::Size win(params.window_px, params.window_px);
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, params.max_iterations,
                               static_cast<double>(params.epsilon_px));
-  // Pyramids (with their derivatives) built once, used forwards and backwards.
-  std::vector<cv::Mat> pa, pb;
-  const int la = cv::buildOpticalFlowPyramid(a, pa, win, params.max_level, true);
-  const int lb = cv::buildOpticalFlowPyramid(b, pb, win, params.max_level, true);
+  // Pyramids (with their derivatives) built once, used forwards and backwards; the Mats of the
+  // workspace are reused when the sizes match.
+  const int la = cv::buildOpticalFlowPyramid(a, ws.pyramid_a, win, params.max_level, true);
+  const int lb = cv::buildOpticalFlowPyramid(b, ws.pyramid_b, win, params.max_level, true);
   const int levels = std::min(la, lb);
-  // Forward: p_i in f_t to q_i in f_t+1 (seed 000 eqs. (2)-(5), iterated per level).
-  std::vector<cv::Point2f> q;
-  std::vector<uint8_t> st;
-  std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(pa, pb, points, q, st, err, win, levels, term, 0, params.min_eigen_threshold);
+  // Forward: p_i in f_t to q_i in f_t+1 (seed 000 eqs. (2)-(5), iterated per level). No error
+  // output: OpenCV then skips the extra window pass that measures it; status and positions are
+  // the same.
+  std::vector<cv::Point2f>& q = ws.forward;
+  std::vector<uint8_t>& st = ws.status;
+  cv::calcOpticalFlowPyrLK(ws.pyramid_a, ws.pyramid_b, points, q, st, cv::noArray(), win, levels, term, 0,
+                           params.min_eigen_threshold);
   const cv::Rect2f inside(0.0f, 0.0f, static_cast<float>(a.cols - 1), static_cast<float>(a.rows - 1));
-  std::vector<cv::Point2f> fwd_q;
-  std::vector<std::size_t> index;
+  std::vector<cv::Point2f>& fwd_q = ws.kept;
+  std::vector<std::size_t>& index = ws.index;
+  fwd_q.clear();
+  index.clear();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const bool in = q[i].x >= inside.x && q[i].y >= inside.y && q[i].x <= inside.br().x &&
                     q[i].y <= inside.br().y;
@@ -180,8 +193,9 @@ std::vector<TrackedPoint> track_points(const cv::Mat& frame_a, const cv::Mat& fr
   // as the forward pass, started at its own point q_i: no prior at p_i, so that a wrong
   // forward track cannot be pulled back to where a consistent one would end (that would make
   // the check pass on the very tracks it is there to reject).
-  std::vector<cv::Point2f> back;
-  cv::calcOpticalFlowPyrLK(pb, pa, fwd_q, back, st, err, win, levels, term, 0, params.min_eigen_threshold);
+  std::vector<cv::Point2f>& back = ws.backward;
+  cv::calcOpticalFlowPyrLK(ws.pyramid_b, ws.pyramid_a, fwd_q, back, st, cv::noArray(), win, levels, term, 0,
+                           params.min_eigen_threshold);
   for (std::size_t k = 0; k < index.size(); ++k) {
     TrackedPoint& t = out[index[k]];
     if (st[k] == 0) continue;

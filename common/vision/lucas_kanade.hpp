@@ -11,6 +11,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace argus::vision {
@@ -73,12 +75,28 @@ struct TrackedPoint {
 };
 
 /// Tracks `points` from `frame_a` to `frame_b` and back (seed 000 §3). One result per input
-/// point, in input order. Both pyramids are built once and used in both directions.
+/// point, in input order. Both pyramids are built once and used in both directions. The
+/// scratch (pyramids, point buffers) is kept per thread, so that a caller tracking frame after
+/// frame allocates nothing for it once the sizes are known.
 /// @throws argus::Error (kUsage) on empty, NaN or differently sized frames, a NaN point or bad
 ///         params.
 [[nodiscard]] std::vector<TrackedPoint> track_points(const cv::Mat& frame_a, const cv::Mat& frame_b,
                                                      const std::vector<cv::Point2f>& points,
                                                      const LucasKanadeParams& params);
+
+/// Scratch buffers of track_points(): the two pyramids (with their derivatives) and the point
+/// buffers of both passes. Contents are scratch; one per thread.
+struct LkWorkspace {
+  std::vector<cv::Mat> pyramid_a, pyramid_b;
+  std::vector<cv::Point2f> forward, kept, backward;
+  std::vector<uint8_t> status;
+  std::vector<std::size_t> index;
+};
+
+/// track_points() with the caller's scratch buffers.
+[[nodiscard]] std::vector<TrackedPoint> track_points(const cv::Mat& frame_a, const cv::Mat& frame_b,
+                                                     const std::vector<cv::Point2f>& points,
+                                                     const LucasKanadeParams& params, LkWorkspace& workspace);
 
 /// Human-readable name of a status ("ok", "lost", "forward-backward").
 [[nodiscard]] const char* to_string(TrackStatus status);

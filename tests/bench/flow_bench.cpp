@@ -1,7 +1,8 @@
 // Optical flow: time per frame (one thread) and average endpoint error (EPE) against known
 // affine warps of real images, for our methods beside OpenCV's in the same run on the same
-// inputs. Targets (issue): Horn-Schunck 320x240, 100 iterations <= 5 ms (aim 2.5 ms); pyramid
-// HS EPE no worse than Farneback; LK pipeline (500 points, forward-backward) <= 1.5x PyrLK.
+// inputs. Targets (issue): Horn-Schunck 320x240, 100 iterations <= 5 ms (aim 2.5 ms), with the
+// result of hs_iterate_reference() bit for bit; pyramid HS EPE no worse than Farneback; LK
+// pipeline (500 points, forward-backward) <= 1.5x PyrLK.
 //
 //   build/bench/flow_bench [--data DIR] [--repeats 20]
 
@@ -16,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -173,19 +175,30 @@ int main(int argc, char** argv) {
     rows.push_back(row);
     return row;
   };
-  // The sweeps alone (derivatives given), the figure of the 5 ms target.
-  double sweep_ms = 0.0;
+  // The sweeps alone (derivatives given), the figure of the 5 ms target; beside them the same
+  // sweeps by hs_iterate_reference() (whole sweeps one after another with the first kernel),
+  // whose result the fast path must give bit for bit.
+  double sweep_ms = 0.0, reference_ms = 0.0;
+  bool identical = true;
   for (const Pair& p : pairs) {
     const argus::vision::HsDerivatives d = argus::vision::hs_derivatives(p.a, p.b);
-    cv::Mat u(size, CV_32F), v(size, CV_32F);
+    cv::Mat u(size, CV_32F), v(size, CV_32F), ur(size, CV_32F), vr(size, CV_32F);
     argus::vision::HsWorkspace ws;  // as a frame-by-frame caller keeps it
     sweep_ms += time_ms(repeats, [&] {
       u.setTo(0);
       v.setTo(0);
       (void)argus::vision::hs_iterate(d, u, v, hs, ws);
     });
+    reference_ms += time_ms(std::max(repeats / 4, 1), [&] {
+      ur.setTo(0);
+      vr.setTo(0);
+      (void)argus::vision::hs_iterate_reference(d, ur, vr, hs);
+    });
+    identical = identical && std::memcmp(u.ptr(), ur.ptr(), u.total() * sizeof(float)) == 0 &&
+                std::memcmp(v.ptr(), vr.ptr(), v.total() * sizeof(float)) == 0;
   }
   sweep_ms /= static_cast<double>(pairs.size());
+  reference_ms /= static_cast<double>(pairs.size());
   const Row hs1 = dense("HS 1 level, 100 it", [&](const Pair& p) { return argus::vision::horn_schunck(p.a, p.b, hs); },
                         "whole call");
   const Row hsp_row = dense("HS pyramid", [&](const Pair& p) { return argus::vision::horn_schunck_pyramid(p.a, p.b, hsp); },
@@ -246,10 +259,15 @@ int main(int argc, char** argv) {
               pairs.size(), std::size(motions), repeats);
   std::printf("%-22s %9s %9s   %s\n", "method", "ms/frame", "EPE px", "");
   std::printf("%-22s %9.2f %9s   %s\n", "HS sweeps only", sweep_ms, "", "100 Jacobi sweeps 320x240 (eqs. 22-23)");
+  std::printf("%-22s %9.2f %9s   %s\n", "HS reference sweeps", reference_ms, "",
+              identical ? "same sweeps, plain schedule; result bit-identical to the above"
+                        : "same sweeps, plain schedule; RESULT DIFFERS from the above");
   for (const Row& r : rows) std::printf("%-22s %9.2f %9.3f   %s\n", r.name.c_str(), r.ms, r.epe, r.note.c_str());
   std::printf("\nTargets\n");
   std::printf("  HS 320x240 x 100 it:  %.2f ms sweeps (%.2f ms whole call)   target <= 5 ms (aim 2.5): %s\n", sweep_ms,
               hs1.ms, sweep_ms <= 5.0 ? "met" : "MISSED");
+  std::printf("  HS result = reference bit for bit on all %zu pairs: %s (row kernel: %s)\n", pairs.size(),
+              identical ? "yes" : "NO", argus::vision::hs_sweep_kernel());
   std::printf("  HS pyramid EPE / Farneback EPE = %.3f / %.3f = %.2f   target <= 1: %s\n", hsp_row.epe, fb.epe,
               hsp_row.epe / fb.epe, hsp_row.epe <= fb.epe ? "met" : "MISSED");
   std::printf("  LK pipeline / PyrLK time = %.2f / %.2f ms = %.2fx   target <= 1.5x: %s\n", lk_ms / np, plain_ms / np,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <vector>
@@ -123,6 +124,133 @@ TEST(HornSchunckFastSweep, StopsOnTheToleranceWhereTheReferenceStops) {
   EXPECT_EQ(fast.iterations % 7, 0);
   EXPECT_LT(fast.last_change_px, 1e-4f);
   EXPECT_LT(cv::norm(u, ur, cv::NORM_INF), 1e-4);
+}
+
+// Every float of u and v equal (EXPECT_EQ, and the bit patterns too, which also tells -0 from
+// +0); reports the first cell that differs.
+void expect_same_floats(const cv::Mat& fast, const cv::Mat& ref, const char* what) {
+  ASSERT_EQ(fast.size(), ref.size()) << what;
+  for (int i = 0; i < fast.rows; ++i) {
+    for (int j = 0; j < fast.cols; ++j) {
+      EXPECT_EQ(fast.at<float>(i, j), ref.at<float>(i, j)) << what << " at row " << i << ", column " << j;
+      if (fast.at<float>(i, j) != ref.at<float>(i, j)) return;
+    }
+  }
+  EXPECT_EQ(std::memcmp(fast.ptr(), ref.ptr(), fast.total() * sizeof(float)), 0) << what << ": bit patterns";
+}
+
+struct ExactCase {
+  cv::Size size;
+  LaplacianAverage average;
+  int iterations;
+  float tolerance;  // 0: no convergence check
+  int check_every;
+};
+
+void PrintTo(const ExactCase& c, std::ostream* os) {
+  *os << c.size.width << "x" << c.size.height
+      << (c.average == LaplacianAverage::kHornSchunck ? " Horn-Schunck mean, " : " 4-neighbour mean, ")
+      << c.iterations << " iterations, tolerance " << c.tolerance << " every " << c.check_every;
+}
+
+class HornSchunckExactSweep : public ::testing::TestWithParam<ExactCase> {};
+
+// The banded, SIMD hs_iterate() against hs_iterate_reference() (the first implementation's row
+// kernel, whole sweeps one after another): bit for bit, from a non-zero start, on sizes with
+// odd widths and heights, rows narrower than a vector, and iteration counts that are not
+// multiples of the band depth or of the rows per band step.
+TEST_P(HornSchunckExactSweep, IsBitIdenticalToTheReferenceIteration) {
+  const ExactCase c = GetParam();
+  const test::Pair pr = test::synthetic_affine(c.size, test::similarity(c.size, 1.5, 1.02, 0.4, -0.3));
+  const HsDerivatives d = hs_derivatives(pr.a, test::add_noise(pr.b, 2.0, 11));
+  HornSchunckParams p;
+  p.alpha = 7.0f;
+  p.iterations = c.iterations;
+  p.average = c.average;
+  p.tolerance = c.tolerance;
+  p.check_every = c.check_every;
+  cv::Mat u(c.size, CV_32F), v(c.size, CV_32F);
+  cv::randn(u, 0.0, 0.5);
+  cv::randn(v, 0.0, 0.5);
+  cv::Mat ur = u.clone(), vr = v.clone();
+  const HsReport fast = hs_iterate(d, u, v, p);
+  const HsReport ref = hs_iterate_reference(d, ur, vr, p);
+  EXPECT_EQ(fast.iterations, ref.iterations);
+  EXPECT_EQ(fast.converged, ref.converged);
+  EXPECT_EQ(fast.last_change_px, ref.last_change_px);
+  expect_same_floats(u, ur, "u");
+  expect_same_floats(v, vr, "v");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, HornSchunckExactSweep,
+    ::testing::Values(ExactCase{{1, 1}, LaplacianAverage::kHornSchunck, 3, 0.0f, 10},
+                      ExactCase{{2, 2}, LaplacianAverage::kHornSchunck, 23, 0.0f, 10},
+                      ExactCase{{1, 9}, LaplacianAverage::kFourNeighbour, 12, 0.0f, 10},
+                      ExactCase{{40, 1}, LaplacianAverage::kHornSchunck, 25, 0.0f, 10},
+                      ExactCase{{9, 7}, LaplacianAverage::kHornSchunck, 17, 0.0f, 10},
+                      ExactCase{{17, 13}, LaplacianAverage::kHornSchunck, 37, 0.0f, 10},
+                      ExactCase{{33, 20}, LaplacianAverage::kFourNeighbour, 1, 0.0f, 10},
+                      ExactCase{{61, 47}, LaplacianAverage::kHornSchunck, 101, 0.0f, 10},
+                      ExactCase{{61, 47}, LaplacianAverage::kFourNeighbour, 29, 0.0f, 10},
+                      ExactCase{{64, 48}, LaplacianAverage::kHornSchunck, 5000, 1e-4f, 7},
+                      ExactCase{{97, 31}, LaplacianAverage::kHornSchunck, 55, 0.0f, 10},
+                      ExactCase{{321, 17}, LaplacianAverage::kHornSchunck, 19, 0.0f, 10},
+                      ExactCase{{320, 240}, LaplacianAverage::kHornSchunck, 100, 0.0f, 10},
+                      ExactCase{{319, 241}, LaplacianAverage::kFourNeighbour, 33, 1e-3f, 3}));
+
+// One workspace through frames of different sizes, as a caller that changes resolution keeps
+// it: what a larger frame left in the buffers must not reach a smaller one's result.
+TEST(HornSchunckExactSweep, AWorkspaceReusedAcrossSizesChangesNothing) {
+  HsWorkspace ws;
+  for (const cv::Size size : {cv::Size(130, 70), cv::Size(35, 21), cv::Size(130, 70), cv::Size(16, 40)}) {
+    const test::Pair pr = test::synthetic_affine(size, test::similarity(size, 0.5, 1.0, 0.3, 0.2));
+    const HsDerivatives d = hs_derivatives(pr.a, pr.b);
+    HornSchunckParams p;
+    p.iterations = 41;
+    cv::Mat u = cv::Mat::zeros(size, CV_32F), v = cv::Mat::zeros(size, CV_32F);
+    cv::Mat ur = u.clone(), vr = v.clone();
+    (void)hs_iterate(d, u, v, p, ws);
+    (void)hs_iterate_reference(d, ur, vr, p);
+    expect_same_floats(u, ur, "u");
+    expect_same_floats(v, vr, "v");
+  }
+}
+
+// horn_schunck() (per-thread scratch) against its steps written out with the reference
+// iteration: 8-bit and float frames, pre-smoothed or not, sizes changing between calls.
+TEST(HornSchunckExactSweep, TheWholeCallIsItsStepsWithTheReferenceIteration) {
+  for (const cv::Size size : {cv::Size(96, 64), cv::Size(45, 33), cv::Size(96, 64)}) {
+    const test::Pair pr = test::synthetic_affine(size, test::similarity(size, 0.8, 1.01, 0.5, -0.2));
+    for (const bool bytes : {true, false}) {
+      for (const float sigma : {0.0f, 0.8f}) {
+        cv::Mat a = pr.a, b = pr.b;
+        if (bytes) {
+          pr.a.convertTo(a, CV_8U);
+          pr.b.convertTo(b, CV_8U);
+        }
+        HornSchunckParams p;
+        p.alpha = 6.0f;
+        p.iterations = 45;
+        p.presmooth_sigma = sigma;
+        const cv::Mat flow = horn_schunck(a, b, p);
+        cv::Mat fa, fb;
+        a.convertTo(fa, CV_32F);
+        b.convertTo(fb, CV_32F);
+        if (sigma > 0.0f) {
+          cv::GaussianBlur(fa, fa, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+          cv::GaussianBlur(fb, fb, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+        }
+        const HsDerivatives d = hs_derivatives(fa, fb);
+        cv::Mat u = cv::Mat::zeros(size, CV_32F), v = cv::Mat::zeros(size, CV_32F);
+        (void)hs_iterate_reference(d, u, v, p);
+        const cv::Mat want = cells_to_pixels(u, v);
+        ASSERT_EQ(flow.size(), want.size());
+        EXPECT_EQ(std::memcmp(flow.ptr(), want.ptr(), flow.total() * flow.elemSize()), 0)
+            << size << (bytes ? " 8-bit" : " float") << " frames, sigma " << sigma;
+      }
+    }
+  }
 }
 
 TEST(HornSchunck, RecoversASubpixelTranslation) {

@@ -188,6 +188,42 @@ TEST(LucasKanade, ForwardBackwardThresholdIsConfigurable) {
   }
 }
 
+// One workspace through frames of different sizes and point sets, as a caller that tracks
+// frame after frame keeps it: every result as from a fresh workspace.
+TEST(LucasKanade, AWorkspaceReusedAcrossFramesChangesNothing) {
+  const cv::Mat whale = test::rubberwhale();
+  const cv::Mat street = test::vtest_frame(30);
+  ASSERT_FALSE(whale.empty());
+  ASSERT_FALSE(street.empty());
+  const cv::Mat small_whale = test::resized(whale, {320, 240});
+  LkWorkspace reused;
+  struct Frames {
+    const cv::Mat* a;
+    const cv::Mat* b;
+  };
+  const cv::Mat street_next = test::vtest_frame(31);
+  const test::Pair moved = test::real_affine(small_whale, test::similarity(small_whale.size(), 1.0, 1.0, 2.0, -1.0));
+  // vtest at its 768x576, the whale at 320x240: the pyramids change size between the frames.
+  for (const Frames f : {Frames{&street, &street_next}, Frames{&moved.a, &moved.b}, Frames{&street, &street_next}}) {
+    PointSelectionParams sel;
+    sel.max_points = 150;
+    const auto pts = select_points(*f.a, sel);
+    ASSERT_FALSE(pts.empty());
+    LkWorkspace fresh;
+    const auto want = track_points(*f.a, *f.b, pts, {}, fresh);
+    for (const auto& got : {track_points(*f.a, *f.b, pts, {}, reused), track_points(*f.a, *f.b, pts, {})}) {
+      ASSERT_EQ(got.size(), want.size());
+      for (std::size_t i = 0; i < want.size(); ++i) {
+        EXPECT_EQ(got[i].q, want[i].q) << "point " << i;
+        EXPECT_EQ(got[i].status, want[i].status) << "point " << i;
+        if (want[i].status != TrackStatus::kLost) {
+          EXPECT_EQ(got[i].fb_error_px, want[i].fb_error_px) << "point " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(LucasKanade, FlatImagesLoseEveryPointAndEmptyInputGivesNothing) {
   const cv::Mat flat(60, 60, CV_8U, cv::Scalar(50));
   const auto t = track_points(flat, flat, {{30.0f, 30.0f}, {10.5f, 20.0f}}, {});
