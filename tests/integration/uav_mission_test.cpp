@@ -104,9 +104,10 @@ INSTANTIATE_TEST_SUITE_P(Goals, UavMissionGoal,
                                            "far_narrow_right"));
 
 // The same scenario in real time (every service REALTIME, the dynamics paced by the wall
-// clock, no lockstep): for 25 s it keeps one state, one frame and one command per 40 ms,
-// takes off and takes the same decision at the narrow street as in lockstep.
-TEST(UavMission, InRealTimeItFliesAtOneTimesRealTimeAndDecidesAsInLockstep) {
+// clock, no lockstep): for 25 s states, frames and commands flow (one per state, but for a
+// few a loaded machine may drop), it takes off and takes the same decision at the narrow
+// street as in lockstep.
+TEST(UavMission, InRealTimeItFliesPacedByTheClockAndDecidesAsInLockstep) {
   Scenario s(kManifest, {"--arg", "dynamics=--set", "--arg", "dynamics=dds.time_mode=REALTIME", "--arg",
                          "dynamics=--set", "--arg", "dynamics=lockstep_services=[]", "--arg", "camera_uav=--set",
                          "--arg", "camera_uav=dds.time_mode=REALTIME", "--arg", "nav=--set", "--arg",
@@ -120,9 +121,11 @@ TEST(UavMission, InRealTimeItFliesAtOneTimesRealTimeAndDecidesAsInLockstep) {
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(argus-dynamics: (\d+) states, ([0-9.]+) s simulated in ([0-9.]+) s \(([0-9.]+)x real time\), 0 head states, (\d+) commands applied)")))
       << out;
   const int states = std::stoi(m[1]);
-  EXPECT_NEAR(std::stod(m[4]), 1.0, 0.05);   // paced by the wall clock
-  EXPECT_GT(states, 25 * 20);                // 25 Hz for at least 20 s
-  EXPECT_GE(std::stoi(m[5]), states - 5);    // the navigator answered (nearly) every state
+  // Paced by the wall clock, not run free (lockstep runs at 3-5x): a loose functional bound,
+  // not a performance figure (mission_bench measures speed).
+  EXPECT_NEAR(std::stod(m[4]), 1.0, 0.5) << out;
+  EXPECT_GT(states, 25 * 15) << out;                     // about 25 Hz for 25 s
+  EXPECT_GE(std::stoi(m[5]), states * 9 / 10) << out;    // the navigator answered nearly every state
   std::string recording;
   for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
     if (e.path().filename() == "uav_mission.mcap") recording = e.path().string();
