@@ -91,9 +91,11 @@ struct GazeStateParams {
   double vergence_enter_flow_px_s = 10.0;
   double vergence_exit_flow_px_s = 5.0;
   /// The target is lost after this long [s] without being seen (flow or correlation
-  /// invalid) in Fixation, Pursuit or Vergence. Chosen: 0.3 s (7 frames at 25 Hz): a pillar
-  /// passing in front of a walker must not end the pursuit. > 0.
-  double lost_timeout_s = 0.3;
+  /// invalid) in Fixation, Pursuit or Vergence. Chosen: 0.5 s (12 frames at 25 Hz): a pillar
+  /// passing in front of a walker must not end the pursuit, and in the closed loop a 0.12 m
+  /// pillar 3.7 m from the head hid a walker at 6 m for 0.32 s (0.3 s ended the pursuit,
+  /// offline/test/gaze_closed_loop_test.cpp). > 0.
+  double lost_timeout_s = 0.5;
   /// A saccade that has not settled after this long [s] is abandoned. Chosen: 2 s (a full
   /// pan at the plant's 180 °/s takes about 1.1 s). > 0.
   double saccade_timeout_s = 2.0;

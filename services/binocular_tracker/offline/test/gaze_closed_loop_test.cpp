@@ -118,25 +118,15 @@ TEST(GazeClosedLoop, AWalkerLeavingTheViewBringsTheHeadBackToWaiting) {
 
 // Issue 9: "a target partly hidden for a moment (a pillar between it and the head) is still
 // pursued afterwards". A 0.12 m pillar 3.7 m from the head crosses the walker (6 m) at
-// t ≈ 2.3 s. With the default lost_timeout_s (0.3 s) this FAILS: the right eye's match is
-// rejected from 2.32 s (the stereo consistency check: the pillar hides the point in the right
-// eye first), the target is "not seen" for 0.32 s and the head goes to Waiting at 2.6 s, then
-// re-acquires it from the cue (pursuit again at 3.2 s). Kept as the documented gap.
-TEST(GazeClosedLoop, DISABLED_APillarDoesNotEndThePursuitWithTheDefaultLostTimeout) {
+// t ≈ 2.3 s; the right eye's match is rejected from 2.32 s (the stereo consistency check: the
+// pillar hides the point in the right eye first) and the target is "not seen" for 0.32 s.
+// With the default lost_timeout_s (0.5 s) the pursuit goes on through the occlusion on the
+// Kalman prediction and the target is fixated again afterwards. Measured: no loss; the worst
+// true error, during the occlusion, 6.6 px. (With 0.3 s, the earlier default, the head went
+// to Waiting at 2.6 s and re-acquired from the cue at 3.2 s.)
+TEST(GazeClosedLoop, APillarHidingTheWalkerForAMomentDoesNotEndThePursuit) {
   GazeLoopParams p = walker_scenario();
   p.extra_boxes.push_back(pillar(-0.3, -8.3));
-  const GazeLoopResult r = run_gaze_closed_loop(p);
-  SCOPED_TRACE(format_result(r));
-  EXPECT_FALSE(any_loss_after(r, r.fixated_s));
-}
-
-// The same pillar with lost_timeout_s = 0.5 s (a config value): the pursuit goes on through
-// the occlusion on the Kalman prediction and the target is fixated again afterwards.
-// Measured: no loss; the worst true error, during the occlusion, 6.6 px.
-TEST(GazeClosedLoop, APillarDoesNotEndThePursuitWithAHalfSecondLostTimeout) {
-  GazeLoopParams p = walker_scenario();
-  p.extra_boxes.push_back(pillar(-0.3, -8.3));
-  p.tracker.gaze.state.lost_timeout_s = 0.5;
   const GazeLoopResult r = run_gaze_closed_loop(p);
   SCOPED_TRACE(format_result(r));
   ASSERT_GE(r.fixated_s, 0.0);
