@@ -70,7 +70,6 @@ case "$cmd" in
     echo
     "$build/bin/argus" report mission "$run/uav_mission.mcap" -o "$run/mission.png"
     echo "recording: $run/uav_mission.mcap"
-    echo "picture:   $run/mission.png"
     echo "logs:      $run/"
     ;;
   *)
