@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/core/format.hpp"
 #include "common/core/geometry.hpp"
 
 namespace argus::kinematics {
@@ -38,11 +39,7 @@ PlanResult analyse_plan(const HeadModel& model, const TolerancePlan& plan,
 
 namespace {
 
-std::string fixed(double v, int digits) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(digits) << v;
-  return o.str();
-}
+using format::fixed;
 
 // Pads to `width` characters (UTF-8 code points, not bytes: "θ3" is two characters).
 std::string pad(const std::string& s, size_t width) {

@@ -21,6 +21,7 @@
 #include "services/argus/commands.hpp"
 #include "services/surveillance_tracker/config.hpp"
 #include "services/surveillance_tracker/report/tracks_report.hpp"
+#include "services/surveillance_tracker/wire.hpp"
 
 namespace argus::cli {
 namespace {
@@ -36,27 +37,6 @@ struct TracksOptions {
   int columns = 4;
   int tile_width_px = 480;
 };
-
-Eigen::Vector2d vec(const msg::Point2& p) { return {p.x(), p.y()}; }
-
-surveillance::Track from_msg(const msg::Track& m) {
-  surveillance::Track t;
-  t.id = m.id();
-  t.state = m.state() == msg::TRACK_TENTATIVE   ? surveillance::TrackState::kTentative
-            : m.state() == msg::TRACK_CONFIRMED ? surveillance::TrackState::kConfirmed
-                                                : surveillance::TrackState::kLost;
-  t.box_px = cv::Rect2d(m.box_px().x_px(), m.box_px().y_px(), m.box_px().width_px(), m.box_px().height_px());
-  t.centroid_px = vec(m.centroid_px());
-  t.bottom_px = vec(m.bottom_px());
-  t.velocity_px_per_s = vec(m.velocity_px_per_s());
-  t.has_ground = m.has_ground();
-  t.ground_m = vec(m.ground_m());
-  t.ground_velocity_mps = vec(m.ground_velocity_mps());
-  t.hits = m.hits();
-  t.misses = m.misses();
-  t.age_frames = m.age_frames();
-  return t;
-}
 
 struct ReadCounts {
   uint64_t track_lists = 0, events = 0, images = 0, undecodable = 0;
@@ -80,20 +60,13 @@ sr::TracksLog read_tracks(const TracksOptions& o, ReadCounts& counts) {
       f.stamp_ns = list.header().stamp_ns();
       f.frame_index = list.frame_index();
       f.blobs = list.blobs();
-      for (const auto& t : list.tracks()) f.tracks.push_back(from_msg(t));
+      for (const auto& t : list.tracks()) f.tracks.push_back(surveillance::from_msg(t));
       log.frames.push_back(std::move(f));
     } else if (it->second == o.event_topic) {
       if (!dds::decode_cdr<msg::ZoneEventPubSubType>(m.data, event)) return (void)++counts.undecodable;
       ++counts.events;
       sr::ZoneEventRecord r;
-      r.event.kind = event.kind() == msg::ZONE_INTRUSION ? surveillance::ZoneEvent::Kind::kIntrusion
-                                                         : surveillance::ZoneEvent::Kind::kExit;
-      r.event.area_id = event.area_id();
-      r.event.track_id = event.track_id();
-      r.event.stamp_ns = event.header().stamp_ns();
-      r.event.track_deleted = event.track_deleted();
-      r.event.ground_m = vec(event.ground_m());
-      r.event.ground_velocity_mps = vec(event.ground_velocity_mps());
+      r.event = surveillance::from_msg(event);
       r.area_name = event.area_name().to_string();
       log.events.push_back(std::move(r));
     } else if (it->second == o.image_topic) {

@@ -38,10 +38,16 @@ target_include_directories(surveillance_report PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(surveillance_report PUBLIC surveillance_core argus_viz)
 argus_warnings(surveillance_report)
 
+# Core results <-> idl/surveillance.idl messages (the node writes them, the report reads them).
+add_library(surveillance_wire STATIC wire.cpp)
+target_include_directories(surveillance_wire PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(surveillance_wire PUBLIC surveillance_core argus_msgs)
+argus_warnings(surveillance_wire)
+
 # The DDS node and argus-surveillance.
 add_library(surveillance_node STATIC node.cpp)
 target_include_directories(surveillance_node PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(surveillance_node PUBLIC surveillance_config argus_app argus_dds argus_convert argus_msgs)
+target_link_libraries(surveillance_node PUBLIC surveillance_config surveillance_wire argus_app argus_dds argus_convert argus_msgs)
 argus_warnings(surveillance_node)
 
 add_executable(argus-surveillance main.cpp)

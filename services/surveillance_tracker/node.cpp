@@ -8,6 +8,7 @@
 
 #include "common/app/service_cli.hpp"
 #include "common/convert/image.hpp"
+#include "common/core/format.hpp"
 #include "common/core/error.hpp"
 #include "common/core/log.hpp"
 #include "common/dds/qos_profiles.hpp"
@@ -15,21 +16,7 @@
 namespace argus::surveillance {
 namespace {
 
-msg::Point2 point(const Eigen::Vector2d& v) {
-  msg::Point2 p;
-  p.x(v.x());
-  p.y(v.y());
-  return p;
-}
-
-msg::TrackState to_msg(TrackState s) {
-  switch (s) {
-    case TrackState::kTentative: return msg::TRACK_TENTATIVE;
-    case TrackState::kConfirmed: return msg::TRACK_CONFIRMED;
-    case TrackState::kLost: return msg::TRACK_LOST;
-  }
-  return msg::TRACK_LOST;
-}
+using format::fixed;
 
 bool lockstep_of(const config::SurveillanceTrackerConfig& cfg) { return cfg.dds().time_mode() == config::LOCKSTEP; }
 
@@ -39,62 +26,7 @@ std::string image_profile(const config::SurveillanceTrackerConfig& cfg) {
   return lockstep_of(cfg) ? qos::kLossless : qos::kImageStream;
 }
 
-std::string fixed(double v, int digits) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
-
 }  // namespace
-
-void to_msg(const FrameResult& r, msg::TrackList& out) {
-  out.frame_index(r.frame_index);
-  out.blobs(static_cast<uint32_t>(r.blobs.size()));
-  uint32_t tentative = 0, confirmed = 0, lost = 0;
-  auto& tracks = out.tracks();
-  tracks.clear();
-  for (const Track& t : r.tracks) {
-    switch (t.state) {
-      case TrackState::kTentative: ++tentative; break;
-      case TrackState::kConfirmed: ++confirmed; break;
-      case TrackState::kLost: ++lost; break;
-    }
-    if (tracks.size() >= msg::TRACKS_MAX) continue;  // the IDL bound; counted below
-    msg::Track m;
-    m.id(t.id);
-    m.state(to_msg(t.state));
-    m.box_px().x_px(t.box_px.x);
-    m.box_px().y_px(t.box_px.y);
-    m.box_px().width_px(t.box_px.width);
-    m.box_px().height_px(t.box_px.height);
-    m.centroid_px(point(t.centroid_px));
-    m.bottom_px(point(t.bottom_px));
-    m.velocity_px_per_s(point(t.velocity_px_per_s));
-    m.has_ground(t.has_ground);
-    m.ground_m(point(t.ground_m));
-    m.ground_velocity_mps(point(t.ground_velocity_mps));
-    m.hits(t.hits);
-    m.misses(t.misses);
-    m.age_frames(t.age_frames);
-    tracks.push_back(m);
-  }
-  out.tentative(tentative);
-  out.confirmed(confirmed);
-  out.lost(lost);
-  out.tracks_dropped(static_cast<uint32_t>(r.tracks.size() - tracks.size()));
-}
-
-void to_msg(const ZoneEvent& e, const std::string& area_name, msg::ZoneEvent& out) {
-  out.kind(e.kind == ZoneEvent::Kind::kIntrusion ? msg::ZONE_INTRUSION : msg::ZONE_EXIT);
-  out.area_id(e.area_id);
-  out.area_name(area_name.substr(0, msg::AREA_NAME_MAX));
-  out.track_id(e.track_id);
-  out.track_deleted(e.track_deleted);
-  out.ground_m(point(e.ground_m));
-  out.ground_velocity_mps(point(e.ground_velocity_mps));
-}
 
 std::string format_summary(const SurveillanceSummary& s) {
   std::ostringstream out;

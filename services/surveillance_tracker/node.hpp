@@ -25,14 +25,9 @@
 #include "common/dds/writer.hpp"
 #include "services/surveillance_tracker/config.hpp"
 #include "services/surveillance_tracker/core/surveillance.hpp"
+#include "services/surveillance_tracker/wire.hpp"
 
 namespace argus::surveillance {
-
-/// The wire's track list from the core's frame result (header untouched). At most
-/// msg::TRACKS_MAX tracks, in id order; the rest are counted in tracks_dropped.
-void to_msg(const FrameResult& r, msg::TrackList& out);
-/// The wire's zone event (header untouched); `area_name` from the config.
-void to_msg(const ZoneEvent& e, const std::string& area_name, msg::ZoneEvent& out);
 
 struct SurveillanceSummary {
   uint64_t frames = 0;            ///< frames tracked (a TrackList published for each)

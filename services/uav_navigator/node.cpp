@@ -8,6 +8,7 @@
 #include "common/app/service_cli.hpp"
 #include "common/convert/geometry.hpp"
 #include "common/convert/image.hpp"
+#include "common/core/format.hpp"
 #include "common/core/error.hpp"
 #include "common/core/log.hpp"
 #include "common/core/time.hpp"
@@ -15,6 +16,8 @@
 
 namespace argus::nav {
 namespace {
+
+using format::fixed;
 
 const char* phase_name(MissionPhase p) {
   switch (p) {
@@ -38,14 +41,6 @@ msg::NavPhase to_msg(MissionPhase p) {
     case MissionPhase::kFailed: return msg::NAV_PHASE_FAILED;
   }
   return msg::NAV_PHASE_FAILED;
-}
-
-std::string fixed(double v, int digits = 2) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(digits);
-  o << v;
-  return o.str();
 }
 
 msg::Vector3 vec(double x, double y, double z) {

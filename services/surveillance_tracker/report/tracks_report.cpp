@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/core/format.hpp"
 #include "common/core/error.hpp"
 #include "common/core/time.hpp"
 #include "common/viz/line_plot.hpp"
@@ -15,11 +16,7 @@
 namespace argus::surveillance::report {
 namespace {
 
-std::string fixed(double v, int digits) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(digits) << v;
-  return o.str();
-}
+using format::fixed;
 
 cv::Point pt(const Eigen::Vector2d& v) {
   return {static_cast<int>(std::lround(v.x())), static_cast<int>(std::lround(v.y()))};

@@ -193,5 +193,57 @@ TEST(SurveillanceWire, ZoneEventsKeepKindAreaAndTrack) {
   EXPECT_EQ(m.ground_velocity_mps().y(), 0.2);
 }
 
+TEST(SurveillanceWire, FromMsgGivesBackWhatToMsgWrote) {
+  FrameResult r;
+  Track t;
+  t.id = 5;
+  t.state = TrackState::kLost;
+  t.box_px = cv::Rect2d(10.5, 20, 30, 40.25);
+  t.centroid_px = {25, 40};
+  t.bottom_px = {25, 60};
+  t.velocity_px_per_s = {1.5, -2};
+  t.has_ground = true;
+  t.ground_m = {3, 4};
+  t.ground_velocity_mps = {0.5, 0.25};
+  t.hits = 9;
+  t.misses = 1;
+  t.age_frames = 11;
+  r.tracks.push_back(t);
+  msg::TrackList m;
+  to_msg(r, m);
+  const Track back = from_msg(m.tracks()[0]);
+  EXPECT_EQ(back.id, t.id);
+  EXPECT_EQ(back.state, t.state);
+  EXPECT_EQ(back.box_px, t.box_px);
+  EXPECT_EQ(back.centroid_px, t.centroid_px);
+  EXPECT_EQ(back.bottom_px, t.bottom_px);
+  EXPECT_EQ(back.velocity_px_per_s, t.velocity_px_per_s);
+  EXPECT_EQ(back.has_ground, t.has_ground);
+  EXPECT_EQ(back.ground_m, t.ground_m);
+  EXPECT_EQ(back.ground_velocity_mps, t.ground_velocity_mps);
+  EXPECT_EQ(back.hits, t.hits);
+  EXPECT_EQ(back.misses, t.misses);
+  EXPECT_EQ(back.age_frames, t.age_frames);
+  EXPECT_EQ(back.blob_index, -1);
+
+  ZoneEvent e;
+  e.kind = ZoneEvent::Kind::kIntrusion;
+  e.area_id = 2;
+  e.track_id = 17;
+  e.ground_m = {1, 2};
+  e.ground_velocity_mps = {0.1, 0.2};
+  msg::ZoneEvent em;
+  to_msg(e, "doorway", em);
+  em.header().stamp_ns(123);
+  const ZoneEvent eb = from_msg(em);
+  EXPECT_EQ(eb.kind, e.kind);
+  EXPECT_EQ(eb.area_id, e.area_id);
+  EXPECT_EQ(eb.track_id, e.track_id);
+  EXPECT_FALSE(eb.track_deleted);
+  EXPECT_EQ(eb.stamp_ns, 123);
+  EXPECT_EQ(eb.ground_m, e.ground_m);
+  EXPECT_EQ(eb.ground_velocity_mps, e.ground_velocity_mps);
+}
+
 }  // namespace
 }  // namespace argus::surveillance

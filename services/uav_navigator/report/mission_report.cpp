@@ -6,18 +6,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/core/format.hpp"
+
 namespace argus::nav::report {
 namespace {
 
-double horizontal(const Eigen::Vector3d& p, const Goal& g) { return std::hypot(p.x() - g.x_m, p.y() - g.y_m); }
+using format::fixed;
 
-std::string fixed(double v, int digits = 2) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
+double horizontal(const Eigen::Vector3d& p, const Goal& g) { return std::hypot(p.x() - g.x_m, p.y() - g.y_m); }
 
 // Colours (BGR) of the phases along the path.
 cv::Scalar phase_colour(Phase p) {
