@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <string>
 
 #include "services/uav_navigator/offline/closed_loop.hpp"
@@ -38,12 +37,6 @@ double cpu_of_children_s() {
   getrusage(RUSAGE_CHILDREN, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
          static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
-}
-
-double field(const std::string& text, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(name + ": ([-0-9.]+)"))) return -1;
-  return std::stod(m[1]);
 }
 
 }  // namespace
@@ -84,13 +77,10 @@ int main(int argc, char** argv) {
                  launch.err().c_str());
     return 1;
   }
-  std::string recording;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(runs)) {
-    if (e.path().filename() == "uav_mission.mcap") recording = e.path().string();
-  }
+  const std::string recording = argus::test::find_file(runs, "uav_mission.mcap");
   argus::test::Process report(argus::test::binary_path("argus"), {"report", "mission", recording});
   (void)report.wait(120s);
-  const double sim_dds = field(report.out(), "time_s");
+  const double sim_dds = argus::test::report_value(report.out(), "time_s");
   std::printf("%s", report.out().c_str());
 
   // 2. The same mission in one process, no DDS.

@@ -32,12 +32,6 @@ namespace fs = std::filesystem;
 const std::string kScenario = std::string(ARGUS_SOURCE_DIR) + "/deploy/surveillance_vtest";
 const std::string kVideo = std::string(OPENCV_DATA_DIR) + "/vtest.avi";
 
-long field(const std::string& text, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(name + ": ([0-9]+)"))) return -1;
-  return std::stol(m[1]);
-}
-
 struct VtestRun {
   std::string recording, output;
   int exit = -1;
@@ -54,9 +48,7 @@ VtestRun run_scenario(double rate_hz, int frames) {
   r.exit = s.wait_exit(240s).value_or(-1);
   r.output = s.output();
   s.expect_clean();
-  for (const auto& e : fs::recursive_directory_iterator(s.run_dir())) {
-    if (e.path().filename() == "surveillance_vtest.mcap") r.recording = e.path().string();
-  }
+  r.recording = find_file(s.run_dir(), "surveillance_vtest.mcap");
   return r;
 }
 
@@ -77,15 +69,15 @@ TEST(SurveillanceVtest, TheWholeVideoOverDdsGivesPersistentTracksAndAReport) {
   ASSERT_EQ(report.wait(120s), 0) << report.err();
   const std::string text = report.out();
   SCOPED_TRACE(text);
-  EXPECT_EQ(field(text, "frames"), 795);             // a TrackList for every frame
+  EXPECT_EQ(report_value(text, "frames"), 795);             // a TrackList for every frame
   EXPECT_EQ(text.find("frame_gaps"), std::string::npos);
-  EXPECT_GE(field(text, "max_confirmed_at_once"), 3);  // several walkers at once
-  EXPECT_GE(field(text, "long_lived_ids"), 5);         // ids persist for >= 30 frames (3 s of video)
-  EXPECT_GT(field(text, "mean_confirmed_frames_per_id"), 10);
+  EXPECT_GE(report_value(text, "max_confirmed_at_once"), 3);  // several walkers at once
+  EXPECT_GE(report_value(text, "long_lived_ids"), 5);         // ids persist for >= 30 frames (3 s of video)
+  EXPECT_GT(report_value(text, "mean_confirmed_frames_per_id"), 10);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(longest_track: id \d+, frames \d+-\d+ \((\d+) frames\))")));
   EXPECT_GE(std::stol(m[1]), 100);
-  EXPECT_GE(field(text, "intrusions"), 1);  // walkers cross the "centre" area of the config
+  EXPECT_GE(report_value(text, "intrusions"), 1);  // walkers cross the "centre" area of the config
   EXPECT_TRUE(fs::exists(sheet) && fs::file_size(sheet) > 100000) << sheet;
   const std::string ground = dir + "/tracks_ground.png";
   EXPECT_TRUE(fs::exists(ground) && fs::file_size(ground) > 10000) << ground;

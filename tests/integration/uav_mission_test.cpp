@@ -39,9 +39,7 @@ Flight fly(const std::vector<std::string>& extra_args) {
   f.launch_exit = s.wait_exit(300s).value_or(-1);
   f.output = s.output();
   s.expect_clean();
-  for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
-    if (e.path().filename() == "uav_mission.mcap") f.recording = e.path().string();
-  }
+  f.recording = find_file(s.run_dir(), "uav_mission.mcap");
   if (f.recording.empty()) return f;
   f.picture = temp_dir() + "/mission.png";
   Process report(binary_path("argus"), {"report", "mission", f.recording, "-o", f.picture});
@@ -50,20 +48,14 @@ Flight fly(const std::vector<std::string>& extra_args) {
   return f;
 }
 
-double field(const std::string& report, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(report, m, std::regex(name + ": ([-0-9.]+)"))) return -1;
-  return std::stod(m[1]);
-}
-
 void expect_reached(const Flight& f) {
   ASSERT_EQ(f.launch_exit, 0) << f.output;
   ASSERT_FALSE(f.recording.empty()) << "no uav_mission.mcap in the run folder\n" << f.output;
   EXPECT_EQ(f.report.rfind("result: reached\n", 0), 0u) << f.report << f.output;
-  const double landing = field(f.report, "landing_error_m");
+  const double landing = report_value(f.report, "landing_error_m");
   EXPECT_GE(landing, 0.0) << f.report;
   EXPECT_LT(landing, 1.0) << f.report;
-  EXPECT_GT(field(f.report, "path_length_m"), 20.0) << f.report;
+  EXPECT_GT(report_value(f.report, "path_length_m"), 20.0) << f.report;
   EXPECT_EQ(f.output.find("collision"), std::string::npos) << f.output;
   EXPECT_TRUE(std::filesystem::exists(f.picture) && std::filesystem::file_size(f.picture) > 10000) << f.picture;
 }
@@ -126,16 +118,13 @@ TEST(UavMission, InRealTimeItFliesPacedByTheClockAndDecidesAsInLockstep) {
   EXPECT_NEAR(std::stod(m[4]), 1.0, 0.5) << out;
   EXPECT_GT(states, 25 * 15) << out;                     // about 25 Hz for 25 s
   EXPECT_GE(std::stoi(m[5]), states * 9 / 10) << out;    // the navigator answered nearly every state
-  std::string recording;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
-    if (e.path().filename() == "uav_mission.mcap") recording = e.path().string();
-  }
+  const std::string recording = find_file(s.run_dir(), "uav_mission.mcap");
   ASSERT_FALSE(recording.empty()) << out;
   Process report(binary_path("argus"), {"report", "mission", recording});
   ASSERT_EQ(report.wait(60s), 0) << report.err();
   const std::string r = report.out();
   EXPECT_EQ(r.rfind("result: timeout\n", 0), 0u) << r;  // stopped mid-flight
-  EXPECT_LT(field(r, "time_s"), 40.0) << r;            // times from the first state, not the epoch
+  EXPECT_LT(report_value(r, "time_s"), 40.0) << r;            // times from the first state, not the epoch
   ASSERT_TRUE(std::regex_search(r, m, std::regex(R"(at \(([0-9.]+), ([0-9.]+)\): left)")))
       << "no left turn at the narrow street\n" << r;
   EXPECT_NEAR(std::stod(m[1]), 24.2, 3.0) << r;  // lockstep: x = 24.2
@@ -152,10 +141,7 @@ TEST(UavCourse, EgomotionSensorsFliesTheObstacleCourseToItsEnd) {
   ASSERT_EQ(code, 0) << out;
   EXPECT_NE(out.find("camera mount from camera_info: 0.20 m forward, pitched 5.0 deg down"), std::string::npos) << out;
   EXPECT_EQ(out.find("collision"), std::string::npos) << out;
-  std::string recording;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(s.run_dir())) {
-    if (e.path().filename() == "uav_course.mcap") recording = e.path().string();
-  }
+  const std::string recording = find_file(s.run_dir(), "uav_course.mcap");
   ASSERT_FALSE(recording.empty()) << out;
   const std::string picture = temp_dir() + "/course.png";
   Process report(binary_path("argus"), {"report", "mission", recording, "-o", picture, "--world",
@@ -163,7 +149,7 @@ TEST(UavCourse, EgomotionSensorsFliesTheObstacleCourseToItsEnd) {
   ASSERT_EQ(report.wait(60s), 0) << report.err();
   const std::string r = report.out();
   EXPECT_EQ(r.rfind("result: reached\n", 0), 0u) << r;
-  EXPECT_LT(field(r, "landing_error_m"), 1.0) << r;
+  EXPECT_LT(report_value(r, "landing_error_m"), 1.0) << r;
   EXPECT_NE(r.find("strategy: egomotion_sensors"), std::string::npos) << r;
   EXPECT_TRUE(std::filesystem::exists(picture)) << picture;
 }

@@ -46,6 +46,20 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+std::string find_file(const std::string& dir, const std::string& filename) {
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
+    if (e.path().filename() == filename) return e.path().string();
+  }
+  return {};
+}
+
+double report_value(const std::string& text, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(name + ": ([-0-9.]+)"))) return -1;
+  return std::stod(m[1]);
+}
+
 Scenario::Scenario(const std::string& manifest, const std::vector<std::string>& extra_args)
     : run_root_(temp_folders().make("argus_runs").string()) {
   std::vector<std::string> args{"launch", manifest, "--domain", domain_.str(), "--run-root",

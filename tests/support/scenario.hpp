@@ -86,4 +86,11 @@ class Scenario {
 /// Writes `text` to a fresh file in a temp folder removed at exit; returns its path.
 [[nodiscard]] std::string write_temp_file(const std::string& name, const std::string& text);
 
+/// The first file called `filename` under `dir`, searched recursively (a run folder's
+/// recording); "" if there is none.
+[[nodiscard]] std::string find_file(const std::string& dir, const std::string& filename);
+
+/// The number after "name: " in the text of an `argus report` ("time_s: 83.2"); -1 if absent.
+[[nodiscard]] double report_value(const std::string& text, const std::string& name);
+
 }  // namespace argus::test
