@@ -98,22 +98,28 @@ Command hover_command(const VehicleView& view) {
 Command decide(const FlowObservation& flow, const VehicleView& view, const ForwardCamera& camera,
                const Goal& goal, const EgomotionSensorsParams& params, DecisionMemory& memory,
                Diagnostics& diag) {
+  // Every tracked point to the sphere once. Flow per second, so that ω is in rad/s and the
+  // range over speed in s. image_flow_to_sphere takes one focal length: y is rescaled to fx
+  // first. (Pointwise: the static subset below is exactly what converting it alone gives.)
+  const double y_scale = camera.fx / camera.fy;
+  const std::size_t n = std::min(flow.points_px.size(), flow.flow_px.size());
+  std::vector<Eigen::Vector2d> p_all, v_all_s;
+  p_all.reserve(n);
+  v_all_s.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& p = flow.points_px[i];
+    p_all.emplace_back(p.x(), camera.cy + (p.y() - camera.cy) * y_scale);
+    v_all_s.emplace_back(flow.flow_px[i].x() / flow.dt_s, flow.flow_px[i].y() * y_scale / flow.dt_s);
+  }
+  const estimation::SphericalFlow all = estimation::image_flow_to_sphere(
+      p_all, v_all_s, camera.fx, Eigen::Vector2d(camera.cx, camera.cy));
+
   // seed 000 §4: motion separation on the per-frame flow [px]; with the camera motion known,
   // on its epipolar residuals (vehicle_motion.hpp), converted to px per flow interval.
   const bool epipolar = params.motion_from_vehicle_state && params.epipolar_separation &&
                         flow.vehicle_motion != nullptr;
   estimation::MotionSeparation sep;
   if (epipolar) {
-    const double ys = camera.fx / camera.fy;
-    std::vector<Eigen::Vector2d> p_all, v_all_s;
-    const std::size_t m = std::min(flow.points_px.size(), flow.flow_px.size());
-    for (std::size_t i = 0; i < m; ++i) {
-      const Eigen::Vector2d& p = flow.points_px[i];
-      p_all.emplace_back(p.x(), camera.cy + (p.y() - camera.cy) * ys);
-      v_all_s.emplace_back(flow.flow_px[i].x() / flow.dt_s, flow.flow_px[i].y() * ys / flow.dt_s);
-    }
-    const estimation::SphericalFlow all = estimation::image_flow_to_sphere(
-        p_all, v_all_s, camera.fx, Eigen::Vector2d(camera.cx, camera.cy));
     std::vector<double> d_px2 = epipolar_residuals_rad_s(all.u, all.u_dot, *flow.vehicle_motion,
                                                          params.min_angle_to_foe_rad);
     for (double& d : d_px2) d = std::pow(d * camera.fx * flow.dt_s, 2);  // rad/s -> px² per interval
@@ -136,32 +142,25 @@ Command decide(const FlowObservation& flow, const VehicleView& view, const Forwa
   diag.k1_px2 = sep.k1_found ? sep.k1_px2 : 0.0;
   diag.k2_px2 = sep.k2_found ? sep.k2_px2 : 0.0;
 
-  // Static points to the sphere. Flow per second, so that ω is in rad/s and the range over
-  // speed in s. image_flow_to_sphere takes one focal length: y is rescaled to fx first.
-  const double y_scale = camera.fx / camera.fy;
-  std::vector<Eigen::Vector2d> p_static, v_static_s;
+  // The static points on the sphere; the dynamic ones as rays for the sensors.
+  estimation::SphericalFlow sph;
   std::vector<Eigen::Vector3d> dynamic_rays;
-  const std::size_t n = std::min(flow.points_px.size(), flow.flow_px.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d& p = flow.points_px[i];
+  for (std::size_t i = 0; i < n && i < sep.labels.size(); ++i) {
     if (sep.labels[i] == estimation::PointClass::kStatic) {
-      p_static.emplace_back(p.x(), camera.cy + (p.y() - camera.cy) * y_scale);
-      v_static_s.emplace_back(flow.flow_px[i].x() / flow.dt_s,
-                              flow.flow_px[i].y() * y_scale / flow.dt_s);
+      sph.u.push_back(all.u[i]);
+      sph.u_dot.push_back(all.u_dot[i]);
     } else if (sep.labels[i] == estimation::PointClass::kDynamic) {
-      dynamic_rays.push_back(camera_ray(p, camera));
+      dynamic_rays.push_back(camera_ray(flow.points_px[i], camera));
     }
   }
-  if (p_static.size() < params.min_static_points) {
+  if (sph.u.size() < params.min_static_points) {
     return hold(view, Reason::kTooFewStatic,
-                std::to_string(p_static.size()) + " static points, need " +
+                std::to_string(sph.u.size()) + " static points, need " +
                     std::to_string(params.min_static_points),
                 memory, diag);
   }
 
   // seed 000 §5: egomotion and range over speed.
-  const estimation::SphericalFlow sph = estimation::image_flow_to_sphere(
-      p_static, v_static_s, camera.fx, Eigen::Vector2d(camera.cx, camera.cy));
   const estimation::Egomotion ego = estimation::estimate_egomotion(sph.u, sph.u_dot,
                                                                    params.egomotion);
   // Departure (vehicle_motion.hpp): with the vehicle's own motion known, the seed's estimate
