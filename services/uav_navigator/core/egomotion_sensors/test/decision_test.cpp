@@ -158,6 +158,21 @@ TEST(Sensors, ReadingTakesTheNearestClusterAndEncodesIt) {
   EXPECT_EQ(f.dynamic_points, 3u);
   EXPECT_TRUE(f.class_capped_by_dynamic);
   EXPECT_EQ(f.distance_class, kMedium);
+  EXPECT_FALSE(f.class_near_by_dynamic);
+  // dynamic_points_for_near (8) of them make the sector near whatever its static depth; none
+  // outside the sector count.
+  std::vector<AzimuthElevation> many(8, AzimuthElevation{0.0, 0.0});
+  const SensorReading n = read_sensor(g.horizontal[2], rays, far, many, ClusterParams{}, enc);
+  EXPECT_TRUE(n.class_near_by_dynamic);
+  EXPECT_EQ(n.distance_class, kNear);
+  many.assign(8, AzimuthElevation{-60 * kDeg, 0.0});
+  const SensorReading o = read_sensor(g.horizontal[2], rays, far, many, ClusterParams{}, enc);
+  EXPECT_EQ(o.dynamic_points, 0u);
+  EXPECT_FALSE(o.class_near_by_dynamic);
+  EncodingParams off = enc;
+  off.dynamic_points_for_near = 0;
+  many.assign(8, AzimuthElevation{0.0, 0.0});
+  EXPECT_EQ(read_sensor(g.horizontal[2], rays, far, many, ClusterParams{}, off).distance_class, kMedium);
 }
 
 TEST(Sensors, DownwardDistanceIsHeightAboveGround) {
