@@ -2,7 +2,16 @@
 // Topic names and the DDS type names that travel on them: the one list (README mirrors it).
 // A service takes its topic names from config; these are the defaults and the fixed names.
 
+#include <string>
+
 namespace argus::topics {
+
+/// The CameraInfo topic beside an image topic: "head/left/image" → "head/left/camera_info"
+/// (a topic without '/' → "camera_info"). The camera publishes there, consumers read there.
+[[nodiscard]] inline std::string camera_info_sibling(const std::string& image_topic) {
+  const auto slash = image_topic.rfind('/');
+  return slash == std::string::npos ? "camera_info" : image_topic.substr(0, slash) + "/camera_info";
+}
 
 // sensor.idl
 inline constexpr const char* kCameraImage = "camera/image";             // argus::msg::Image
@@ -21,6 +30,9 @@ inline constexpr const char* kNavDiagnostics = "nav/diagnostics";       // argus
 // surveillance.idl
 inline constexpr const char* kSurveillanceTracks = "surveillance/tracks";          // argus::msg::TrackList
 inline constexpr const char* kSurveillanceZoneEvent = "surveillance/zone_event";   // argus::msg::ZoneEvent
+// gaze.idl (and head.idl, sensor.idl)
+inline constexpr const char* kGazeStatus = "gaze/status";               // argus::msg::GazeStatus
+inline constexpr const char* kGazeFovea = "gaze/fovea";                 // argus::msg::Image (left | right crop)
 // truth.idl (synthetic world ground truth)
 inline constexpr const char* kTruthPeople = "truth/people";             // argus::msg::PeopleTruth
 inline constexpr const char* kTruthTarget = "truth/target";             // argus::msg::TargetTruth
@@ -44,6 +56,7 @@ inline constexpr const char* kHeadCommand = "argus::msg::HeadCommand";
 inline constexpr const char* kNavDiagnostics = "argus::msg::NavDiagnostics";
 inline constexpr const char* kTrackList = "argus::msg::TrackList";
 inline constexpr const char* kZoneEvent = "argus::msg::ZoneEvent";
+inline constexpr const char* kGazeStatus = "argus::msg::GazeStatus";
 inline constexpr const char* kPeopleTruth = "argus::msg::PeopleTruth";
 inline constexpr const char* kTargetTruth = "argus::msg::TargetTruth";
 inline constexpr const char* kServiceStatus = "argus::msg::ServiceStatus";

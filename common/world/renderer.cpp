@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "common/core/error.hpp"
 #include "common/world/hash.hpp"
@@ -357,6 +360,9 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
   const uint32_t tb = tint(0), tg = tint(1), tr = tint(2);
 
   const auto faw = static_cast<float>(aw), fau = static_cast<float>(au), fav = static_cast<float>(av);
+#if defined(__SSE2__)
+  const __m128 vfaw = _mm_set1_ps(faw);
+#endif
   for (int j = j0; j < j1; ++j) {
     const double y = j;
     double xl = std::numeric_limits<double>::infinity(), xr = -xl;
@@ -379,6 +385,9 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
     const auto rw = static_cast<float>(bw * y + cw);
     const auto ru = static_cast<float>(bu * y + cu);
     const auto rv = static_cast<float>(bv * y + cv_);
+#if defined(__SSE2__)
+    const __m128 vrw = _mm_set1_ps(rw);
+#endif
     float* zrow = inv_depth_.data() + static_cast<size_t>(j) * static_cast<size_t>(W);
     uint8_t* crow = bgr.ptr<uint8_t>(j);
     // Spans of up to kSpan pixels: texture coordinates exact (perspective-divided) at both
@@ -387,7 +396,41 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
     constexpr int kSpan = 8;
     constexpr float kCoordLimit = 1e9F;  // keeps float-to-int conversions defined
     for (int s0 = i0; s0 < i1; s0 += kSpan) {
-      const int last = std::min(s0 + kSpan, i1) - 1;
+      const int n_span = std::min(kSpan, i1 - s0);
+      const int last = s0 + n_span - 1;
+      // Early z rejection: the depth test of every pixel of the span first (the same
+      // expression per pixel as before; a pixel is tested once per quad, so testing ahead
+      // of the writes gives the same answers). Most spans of a street view are hidden behind
+      // nearer facades (about 70% in city_forward): they skip the texture set-up below.
+      float wpx[kSpan];
+      uint32_t visible = 0;
+      const float* zspan = zrow + s0;
+      if (n_span == kSpan) {
+#if defined(__SSE2__)
+        // Two groups of four lanes: the same IEEE single operations as the scalar code
+        // (int to float, multiply, add; no fused multiply-add), so the same values.
+        const __m128i lane = _mm_add_epi32(_mm_set1_epi32(s0), _mm_setr_epi32(0, 1, 2, 3));
+        const __m128 w0 = _mm_add_ps(_mm_mul_ps(vfaw, _mm_cvtepi32_ps(lane)), vrw);
+        const __m128 w1 = _mm_add_ps(
+            _mm_mul_ps(vfaw, _mm_cvtepi32_ps(_mm_add_epi32(lane, _mm_set1_epi32(4)))), vrw);
+        _mm_storeu_ps(wpx, w0);
+        _mm_storeu_ps(wpx + 4, w1);
+        visible = static_cast<uint32_t>(_mm_movemask_ps(_mm_cmpgt_ps(w0, _mm_loadu_ps(zspan)))) |
+                  static_cast<uint32_t>(_mm_movemask_ps(_mm_cmpgt_ps(w1, _mm_loadu_ps(zspan + 4))))
+                      << 4U;
+#else
+        for (int k = 0; k < kSpan; ++k) {
+          wpx[k] = faw * static_cast<float>(s0 + k) + rw;
+          visible |= static_cast<uint32_t>(wpx[k] > zspan[k]) << k;
+        }
+#endif
+      } else {
+        for (int k = 0; k < n_span; ++k) {
+          wpx[k] = faw * static_cast<float>(s0 + k) + rw;
+          visible |= static_cast<uint32_t>(wpx[k] > zspan[k]) << k;
+        }
+      }
+      if (visible == 0) continue;
       const auto fa = static_cast<float>(s0), fb = static_cast<float>(last);
       const float wa = std::max(faw * fa + rw, 1e-20F), wb = std::max(faw * fb + rw, 1e-20F);
       const float za = 1.0F / wa, zb = 1.0F / wb;
@@ -404,18 +447,63 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
       const uint8_t* dlevel = det + det_off[ld];
       const float inv_n = last > s0 ? 1.0F / static_cast<float>(last - s0) : 0.0F;
       const float du = (ub - ua) * inv_n, dv = (vb - va) * inv_n;
-      float u = ua, v = va;
-      for (int i = s0; i <= last; ++i, u += du, v += dv) {
-        const float w = faw * static_cast<float>(i) + rw;
-        if (!(w > zrow[i])) continue;
-        const int iu = static_cast<int>(u), iv = static_cast<int>(v);
-        const uint32_t t = blevel[static_cast<uint32_t>((((iv >> bs) & bm) << bsize_log2) | ((iu >> bs) & bm))];
-        const uint32_t d = dlevel[static_cast<uint32_t>((((iv >> ld) & dm) << dsize_log2) | ((iu >> ld) & dm))] + 128U;
-        uint8_t* px3 = crow + 3 * i;
+      // Texel indices of the whole span first: the texture coordinates are the same running
+      // sums as in a pixel-by-pixel walk (u += du), then truncation and index arithmetic
+      // four lanes at a time (the shifts and masks are uniform over the span).
+      uint32_t bidx[kSpan], didx[kSpan];
+#if defined(__SSE2__)
+      {
+        // The running sums in registers (storing them one by one and loading them four at
+        // a time would stall on store forwarding). Lanes past the end of a short span are
+        // computed but not drawn; the SSE conversion is defined for any value.
+        float uk[kSpan], vk[kSpan];
+        uk[0] = ua;
+        vk[0] = va;
+        for (int k = 1; k < kSpan; ++k) {
+          uk[k] = uk[k - 1] + du;
+          vk[k] = vk[k - 1] + dv;
+        }
+        const __m128i cbs = _mm_cvtsi32_si128(bs), cbl = _mm_cvtsi32_si128(bsize_log2);
+        const __m128i cld = _mm_cvtsi32_si128(ld), cdl = _mm_cvtsi32_si128(dsize_log2);
+        const __m128i vbm = _mm_set1_epi32(bm), vdm = _mm_set1_epi32(dm);
+        for (int h = 0; h < kSpan; h += 4) {
+          const __m128i iu = _mm_cvttps_epi32(_mm_setr_ps(uk[h], uk[h + 1], uk[h + 2], uk[h + 3]));
+          const __m128i iv = _mm_cvttps_epi32(_mm_setr_ps(vk[h], vk[h + 1], vk[h + 2], vk[h + 3]));
+          const __m128i b = _mm_or_si128(_mm_sll_epi32(_mm_and_si128(_mm_sra_epi32(iv, cbs), vbm), cbl),
+                                         _mm_and_si128(_mm_sra_epi32(iu, cbs), vbm));
+          const __m128i d = _mm_or_si128(_mm_sll_epi32(_mm_and_si128(_mm_sra_epi32(iv, cld), vdm), cdl),
+                                         _mm_and_si128(_mm_sra_epi32(iu, cld), vdm));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(bidx + h), b);
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(didx + h), d);
+        }
+      }
+#else
+      {
+        float u = ua, v = va;
+        for (int k = 0; k < n_span; ++k, u += du, v += dv) {
+          const int iu = static_cast<int>(u), iv = static_cast<int>(v);
+          bidx[k] = static_cast<uint32_t>((((iv >> bs) & bm) << bsize_log2) | ((iu >> bs) & bm));
+          didx[k] = static_cast<uint32_t>((((iv >> ld) & dm) << dsize_log2) | ((iu >> ld) & dm));
+        }
+      }
+#endif
+      uint8_t* cspan = crow + 3 * s0;
+      float* zw = zrow + s0;
+      auto shade = [&](int k) {
+        const uint32_t t = blevel[bidx[k]];
+        const uint32_t d = dlevel[didx[k]] + 128U;
+        uint8_t* px3 = cspan + 3 * k;
         px3[0] = static_cast<uint8_t>(std::min(255U, ((t & 255U) * d * tb) >> 16U));
         px3[1] = static_cast<uint8_t>(std::min(255U, (((t >> 8U) & 255U) * d * tg) >> 16U));
         px3[2] = static_cast<uint8_t>(std::min(255U, (((t >> 16U) & 255U) * d * tr) >> 16U));
-        zrow[i] = w;
+        zw[k] = wpx[k];
+      };
+      if (visible == (1U << kSpan) - 1U) {  // the common case: no test per pixel
+        for (int k = 0; k < kSpan; ++k) shade(k);
+      } else {
+        for (int k = 0; k < n_span; ++k) {
+          if ((visible & (1U << k)) != 0U) shade(k);
+        }
       }
     }
   }

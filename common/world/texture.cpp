@@ -26,29 +26,46 @@ class ValueNoise {
         lattice_[static_cast<size_t>(y * cells + x)] = static_cast<float>(2.0 * unit_double(h) - 1.0);
       }
     }
+    // The lattice cells and smoothstep weight of a texel depend on one coordinate only, and
+    // the same way for both axes: one table for texel coordinates 0..n-1 replaces the floor,
+    // four modulos and smoothstep per axis and lookup (the same float operations as
+    // axis(), done once: the same values).
+    axis_.resize(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) axis_[static_cast<size_t>(k)] = axis(k);
   }
   [[nodiscard]] float operator()(int i, int j) const {
-    const float scale = static_cast<float>(cells_) / static_cast<float>(n_);
-    const float x = (static_cast<float>(i) + 0.5F) * scale - 0.5F;
-    const float y = (static_cast<float>(j) + 0.5F) * scale - 0.5F;
-    const float fx0 = std::floor(x), fy0 = std::floor(y);
-    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-    float tx = x - fx0, ty = y - fy0;
-    tx = tx * tx * (3.0F - 2.0F * tx);
-    ty = ty * ty * (3.0F - 2.0F * ty);
-    auto at = [&](int xx, int yy) {
-      xx = ((xx % cells_) + cells_) % cells_;
-      yy = ((yy % cells_) + cells_) % cells_;
-      return lattice_[static_cast<size_t>(yy * cells_ + xx)];
-    };
-    const float a = at(x0, y0) + tx * (at(x0 + 1, y0) - at(x0, y0));
-    const float b = at(x0, y0 + 1) + tx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
-    return a + ty * (b - a);
+    if (i >= 0 && i < n_ && j >= 0 && j < n_) {
+      return blend(axis_[static_cast<size_t>(i)], axis_[static_cast<size_t>(j)]);
+    }
+    return blend(axis(i), axis(j));
   }
 
  private:
+  struct Axis {
+    int c0, c1;  ///< lattice index of the cell below and above, wrapped into [0, cells)
+    float t;     ///< smoothstep weight of c1
+  };
+  [[nodiscard]] Axis axis(int i) const {
+    const float scale = static_cast<float>(cells_) / static_cast<float>(n_);
+    const float x = (static_cast<float>(i) + 0.5F) * scale - 0.5F;
+    const float fx0 = std::floor(x);
+    const int x0 = static_cast<int>(fx0);
+    float tx = x - fx0;
+    tx = tx * tx * (3.0F - 2.0F * tx);
+    auto wrap = [this](int xx) { return ((xx % cells_) + cells_) % cells_; };
+    return {wrap(x0), wrap(x0 + 1), tx};
+  }
+  [[nodiscard]] float blend(const Axis& ax, const Axis& ay) const {
+    auto at = [&](int xx, int yy) { return lattice_[static_cast<size_t>(yy * cells_ + xx)]; };
+    const float tx = ax.t, ty = ay.t;
+    const float a = at(ax.c0, ay.c0) + tx * (at(ax.c1, ay.c0) - at(ax.c0, ay.c0));
+    const float b = at(ax.c0, ay.c1) + tx * (at(ax.c1, ay.c1) - at(ax.c0, ay.c1));
+    return a + ty * (b - a);
+  }
+
   int n_, cells_;
   std::vector<float> lattice_;
+  std::vector<Axis> axis_;
 };
 
 // Fractal sum of octaves from `cells0` lattice cells up, amplitude halving; about [-1, 1].
@@ -90,10 +107,17 @@ float cell_hash(uint64_t seed, int ci, int cj) {
 struct Rgb {
   float r, g, b;
 };
-uint32_t pack(Rgb c) {
-  auto q = [](float v) { return static_cast<uint32_t>(std::clamp(std::lround(v), 0L, 255L)); };
-  return pack_bgr(q(c.b), q(c.g), q(c.r));
+// std::clamp(std::lround(v), 0L, 255L) without the library call (a third of the texture
+// set-up time went to lroundf): v + 0.5 is exact in double for |v| < 2^28 (beyond, only the
+// clamp matters), and its floor is lround(v) for v >= 0 (halves away from zero); everything
+// below 0.5 rounds to 0 or less and clamps to 0.
+uint32_t to_byte(float v) {
+  const double d = static_cast<double>(v) + 0.5;
+  if (!(d >= 1.0)) return 0;
+  if (d >= 256.0) return 255;
+  return static_cast<uint32_t>(d);
 }
+uint32_t pack(Rgb c) { return pack_bgr(to_byte(c.b), to_byte(c.g), to_byte(c.r)); }
 Rgb grey(float v) { return {v, v, v}; }
 
 constexpr int kN = kBaseSize;
@@ -271,6 +295,14 @@ TexelFn material_fn(Material m, uint64_t seed, int* tpm_log2) {
   return asphalt;
 }
 
+// Texels of a whole mip chain from a side of 2^size_log2 down to 1: the texel vectors
+// reserve them up front, so that adding the levels neither reallocates nor copies.
+constexpr size_t mip_chain_texels(int size_log2) {
+  size_t n = 0;
+  for (int l = 0; l <= size_log2; ++l) n += size_t{1} << (2 * (size_log2 - l));
+  return n;
+}
+
 template <typename T, typename Avg>
 void build_mips(std::vector<T>& texels, int size_log2, uint32_t* offsets, Avg avg) {
   offsets[0] = 0;
@@ -305,6 +337,7 @@ TextureSet::TextureSet(uint64_t seed) {
   for (int k = 0; k < kMaterialCount; ++k) {
     auto& mt = materials_[static_cast<size_t>(k)];
     const TexelFn fn = material_fn(static_cast<Material>(k), seed, &mt.texels_per_m_log2);
+    mt.texels.reserve(mip_chain_texels(kBaseLog2));
     mt.texels.resize(static_cast<size_t>(kBaseSize) * kBaseSize);
     for (int j = 0; j < kBaseSize; ++j) {
       for (int i = 0; i < kBaseSize; ++i) mt.texels[static_cast<size_t>(j * kBaseSize + i)] = pack(fn(i, j));
@@ -323,12 +356,12 @@ TextureSet::TextureSet(uint64_t seed) {
   // Detail: fine fBm (cells of 8 to 1 detail texels: 6 cm down to 8 mm) around 128.
   const uint64_t ds = hash_combine(seed, 77);
   const Fbm fine(kDetailSize, 64, 4, ds);
+  detail_.reserve(mip_chain_texels(kDetailLog2));
   detail_.resize(static_cast<size_t>(kDetailSize) * kDetailSize);
   for (int j = 0; j < kDetailSize; ++j) {
     for (int i = 0; i < kDetailSize; ++i) {
       const float v = 128.0F + 42.0F * fine(i, j) + 14.0F * grain(ds, i, j);
-      detail_[static_cast<size_t>(j * kDetailSize + i)] =
-          static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+      detail_[static_cast<size_t>(j * kDetailSize + i)] = static_cast<uint8_t>(to_byte(v));
     }
   }
   build_mips(detail_, kDetailLog2, detail_offset_.data(),

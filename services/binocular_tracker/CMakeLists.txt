@@ -1,6 +1,6 @@
 # argus-gaze (seed 001 §2.2-2.4, §3): the binocular tracker - saccade, fixation, smooth pursuit,
-# vergence and depth, lens control, cross-check with the surveillance tracker. The node and
-# main.cpp will come around core/ (DDS glue, config mapping).
+# vergence and depth, lens control, cross-check with the surveillance tracker. main.cpp and
+# node.cpp (DDS glue), config.cpp and wire.cpp (mappings) come around core/.
 
 # Pure core: no DDS, no files, no clock, no threads. Reuses the α-β/Kalman filters
 # (argus_estimation), the correlation and single-motion flow (argus_vision), the head
@@ -38,4 +38,31 @@ argus_warnings(gaze_closed_loop_tool)
 
 if(ARGUS_BUILD_TESTS)
   add_subdirectory(offline/test)
+endif()
+
+# The config mapping (proto -> GazeTrackerSetup, consistency checks) and the wire mapping
+# (core <-> idl/gaze.idl, head.idl): shared by the node, the report and the tests. No DDS.
+add_library(gaze_config STATIC config.cpp)
+target_include_directories(gaze_config PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_config PUBLIC gaze_core argus_config)
+argus_warnings(gaze_config)
+
+add_library(gaze_wire STATIC wire.cpp)
+target_include_directories(gaze_wire PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_wire PUBLIC gaze_core argus_msgs)
+argus_warnings(gaze_wire)
+
+# The DDS node and argus-gaze.
+add_library(gaze_node STATIC node.cpp)
+target_include_directories(gaze_node PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_node PUBLIC gaze_config gaze_wire argus_app argus_dds argus_convert argus_msgs)
+argus_warnings(gaze_node)
+
+add_executable(argus-gaze main.cpp)
+target_link_libraries(argus-gaze PRIVATE gaze_node)
+argus_warnings(argus-gaze)
+install(TARGETS argus-gaze RUNTIME DESTINATION bin)
+
+if(ARGUS_BUILD_TESTS)
+  add_subdirectory(test)
 endif()

@@ -24,7 +24,10 @@ void check_config(const argus::config::CameraSourceConfig& cfg,
   loaded.check(cfg.intrinsics().distortion_size() <= 5, "intrinsics.distortion",
                "at most 5 coefficients (k1, k2, p1, p2, k3)");
   try {
-    (void)argus::camera::parse_source_spec(cfg.source());
+    const auto spec = argus::camera::parse_source_spec(cfg.source());
+    loaded.check(cfg.clock_head_state_topic().empty() ||
+                     (spec.kind == argus::camera::SourceSpec::Kind::kSynthetic && spec.argument == "plaza_wide"),
+                 "clock_head_state_topic", "only synthetic:plaza_wide can be paced by head states");
   } catch (const argus::Error& e) {
     loaded.check(false, "source", e.what());
   }

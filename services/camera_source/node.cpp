@@ -16,9 +16,26 @@ namespace argus::camera {
 
 std::string camera_info_topic_for(const config::CameraSourceConfig& cfg) {
   if (!cfg.camera_info_topic().empty()) return cfg.camera_info_topic();
-  const std::string& image = cfg.image_topic();
-  const auto slash = image.rfind('/');
-  return slash == std::string::npos ? "camera_info" : image.substr(0, slash) + "/camera_info";
+  return topics::camera_info_sibling(cfg.image_topic());
+}
+
+DrivenBy driven_by(const config::CameraSourceConfig& cfg) {
+  const auto spec = parse_source_spec(cfg.source());
+  if (is_head_driven(spec)) return DrivenBy::kHeadEyes;
+  if (is_state_driven(spec)) return DrivenBy::kVehicleState;
+  if (spec.kind == SourceSpec::Kind::kSynthetic && spec.argument == "plaza_wide" &&
+      !cfg.clock_head_state_topic().empty()) {
+    return DrivenBy::kHeadClock;
+  }
+  return DrivenBy::kNone;
+}
+
+double exposure_gain(const config::CameraSourceConfig::StereoHead& c, double aperture_f, double t_s) {
+  if (!(c.reference_f_number() > 0.0) || !(aperture_f > 0.0) || !std::isfinite(aperture_f)) return 1.0;
+  const double brightness =
+      c.brightness_change_s() >= 0.0 && t_s >= c.brightness_change_s() ? c.brightness_after() : c.brightness();
+  const double r = c.reference_f_number() / aperture_f;
+  return brightness * r * r;
 }
 
 SourceParams source_params(const config::CameraSourceConfig& cfg) {
@@ -110,12 +127,10 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
     : cfg_(cfg),
       shutdown_(shutdown),
       // The source first: a missing file is reported before any DDS entity exists.
-      source_(is_state_driven(parse_source_spec(cfg.source()))
-                  ? nullptr
-                  : open_source(parse_source_spec(cfg.source()), source_params(cfg))),
-      driven_(is_state_driven(parse_source_spec(cfg.source()))
-                  ? std::make_unique<WorldView>(source_params(cfg).world_view)
-                  : nullptr),
+      driven_by_(driven_by(cfg)),
+      source_(driven_by_ != DrivenBy::kNone ? nullptr
+                                            : open_source(parse_source_spec(cfg.source()), source_params(cfg))),
+      driven_(driven_by_ != DrivenBy::kNone ? std::make_unique<WorldView>(source_params(cfg).world_view) : nullptr),
       format_(frame_format(cfg)),
       intrinsics_(intrinsics_params(cfg)),
       participant_(app::participant_options(cfg.dds(), domain_id, cfg.name())),
@@ -124,28 +139,34 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
       info_writer_(participant_, camera_info_topic_for(cfg), cfg.qos_profile()),
       steps_(participant_, cfg.name(), cfg.dds().time_mode() == config::LOCKSTEP) {
   std::vector<PersonState> probe;
-  if (source_ && source_->people_of_last_frame(probe)) {
-    people_writer_ = std::make_unique<dds::Writer<msg::PeopleTruthPubSubType>>(participant_, topics::kTruthPeople,
-                                                                               qos::kStateStream);
+  // Ground truth of the people: from a fixed world camera (also one paced by head states; the
+  // eyes of the head leave it to the wide camera, one publisher per scenario).
+  const bool has_people = (source_ && source_->people_of_last_frame(probe)) || driven_by_ == DrivenBy::kHeadClock;
+  // Lockstep: every frame's truth reaches the recorder (the report compares by stamp).
+  const auto truth_qos = cfg.dds().time_mode() == config::LOCKSTEP ? qos::kLossless : qos::kStateStream;
+  if (has_people) {
+    people_writer_ =
+        std::make_unique<dds::Writer<msg::PeopleTruthPubSubType>>(participant_, topics::kTruthPeople, truth_qos);
   }
-  if (source_ && source_->people_of_last_frame(probe) && cfg.world().target_id() != 0) {
-    target_writer_ = std::make_unique<dds::Writer<msg::TargetTruthPubSubType>>(participant_, topics::kTruthTarget,
-                                                                               qos::kStateStream);
+  if (has_people && cfg.world().target_id() != 0) {
+    target_writer_ =
+        std::make_unique<dds::Writer<msg::TargetTruthPubSubType>>(participant_, topics::kTruthTarget, truth_qos);
   }
   if (driven_) {
     const bool lockstep = cfg.dds().time_mode() == config::LOCKSTEP;
     // Lockstep: every state, in order. Real time: the latest (a slow renderer skips states).
     const auto qos = lockstep ? qos::kLossless : qos::kStateStream;
     const dds::ReaderOptions depth{lockstep ? 4096u : 2u};
-    if (is_head_driven(parse_source_spec(cfg.source()))) {
+    if (driven_by_ == DrivenBy::kHeadClock) {
+      head_reader_ = std::make_unique<dds::Reader<msg::HeadStatePubSubType>>(
+          participant_, cfg.clock_head_state_topic(), qos, depth);
+    } else if (driven_by_ == DrivenBy::kHeadEyes) {
       head_reader_ = std::make_unique<dds::Reader<msg::HeadStatePubSubType>>(
           participant_, cfg.stereo_head().head_state_topic(), qos, depth);
       const std::string& right = cfg.stereo_head().right_image_topic();
-      const auto slash = right.rfind('/');
       right_image_writer_ = std::make_unique<dds::Writer<msg::ImagePubSubType>>(participant_, right, cfg.qos_profile());
       right_info_writer_ = std::make_unique<dds::Writer<msg::CameraInfoPubSubType>>(
-          participant_, slash == std::string::npos ? "camera_info" : right.substr(0, slash) + "/camera_info",
-          cfg.qos_profile());
+          participant_, topics::camera_info_sibling(right), cfg.qos_profile());
     } else {
       state_reader_ = std::make_unique<dds::Reader<msg::VehicleStatePubSubType>>(participant_, cfg.state_topic(),
                                                                                  qos, depth);
@@ -153,7 +174,8 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
   }
   const std::string frame_id = cfg.frame_id().empty() ? cfg.name() : cfg.frame_id();
   image_msg_.header().frame_id(frame_id);
-  info_msg_.header().frame_id(head_reader_ ? frame_id + "/left" : frame_id);
+  const bool eyes = driven_by_ == DrivenBy::kHeadEyes;
+  info_msg_.header().frame_id(eyes ? frame_id + "/left" : frame_id);
   right_info_msg_.header().frame_id(frame_id + "/right");
   const auto& p = cfg.pose();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -164,8 +186,10 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
   T.translation() = Eigen::Vector3d(p.x_m(), p.y_m(), p.z_m());
   info_msg_.T_world_camera(convert::to_msg(T));
   ARGUS_INFO("source: " << (source_        ? source_->describe()
-                            : head_reader_ ? "synthetic world seen by the head's eyes, from the head state on '" +
-                                                 cfg.stereo_head().head_state_topic() + "'"
+                            : eyes ? "synthetic world seen by the head's eyes, from the head state on '" +
+                                         cfg.stereo_head().head_state_topic() + "'"
+                            : head_reader_ ? "synthetic world from a fixed camera, one frame per head state on '" +
+                                                 cfg.clock_head_state_topic() + "'"
                                            : "synthetic world from the vehicle state on '" + cfg.state_topic() + "'"));
   std::ostringstream rate;
   if (cfg.rate_hz() > 0) rate << cfg.rate_hz() << " Hz";
@@ -221,12 +245,24 @@ uint32_t CameraNode::publish(const cv::Mat& frame, const std::string& encoding, 
 }
 
 bool CameraNode::next_driven(DrivenViews& v) {
+  if (driven_by_ == DrivenBy::kHeadClock) {
+    msg::HeadState head;
+    if (!head_reader_->take(head, nullptr, std::chrono::milliseconds(100))) return false;
+    v.stamp_ns = head.header().stamp_ns();
+    v.seq = head.header().seq();
+    v.count = 1;
+    v.T_world_camera[0] = driven_->T_world_camera(Eigen::Isometry3d::Identity());
+    v.pinhole[0] = driven_->camera();
+    v.exposure_gain = 1.0;
+    return true;
+  }
   if (head_reader_) {
     msg::HeadState head;
     if (!head_reader_->take(head, nullptr, std::chrono::milliseconds(100))) return false;
     v.stamp_ns = head.header().stamp_ns();
     v.seq = head.header().seq();
     v.count = 2;
+    v.exposure_gain = exposure_gain(cfg_.stereo_head(), head.aperture_f(), time::ns_to_s(v.stamp_ns));
     v.T_world_camera[0] = convert::from_msg(head.T_world_left_camera());
     v.T_world_camera[1] = convert::from_msg(head.T_world_right_camera());
     // The lens sets the field of view: fx = zoom / pixel pitch. A NaN or non-positive zoom
@@ -243,11 +279,23 @@ bool CameraNode::next_driven(DrivenViews& v) {
   v.count = 1;
   v.T_world_camera[0] = driven_->T_world_camera(convert::from_msg(state.T_world_body()));
   v.pinhole[0] = driven_->camera();
+  v.exposure_gain = 1.0;
   return true;
 }
 
-void CameraNode::publish_truth(int64_t stamp) {
-  if (!people_writer_ || !source_->people_of_last_frame(people_)) return;
+uint32_t CameraNode::publish_truth(int64_t stamp, double t_s) {
+  if (!people_writer_) return 0;
+  if (source_) {
+    if (!source_->people_of_last_frame(people_)) return 0;
+  } else {
+    people_.clear();
+    if (driven_->world().people_at(t_s, movers_) != world::Status::kOk) return 0;
+    for (const auto& m : movers_) {
+      people_.push_back({m.id, m.position_m.x(), m.position_m.y(), m.position_m.z(), m.velocity_mps.x(),
+                         m.velocity_mps.y(), m.velocity_mps.z()});
+    }
+  }
+  uint32_t written = 0;
   people_msg_.header().stamp_ns(stamp);
   people_msg_.header().seq(seq_);
   people_msg_.header().frame_id("world");
@@ -266,11 +314,18 @@ void CameraNode::publish_truth(int64_t stamp) {
       target_msg_.id(p.id);
       target_msg_.position_m(t.position_m());
       target_msg_.velocity_mps(t.velocity_mps());
-      if (target_writer_->write(target_msg_)) status_.add_out();
+      if (target_writer_->write(target_msg_)) {
+        status_.add_out();
+        ++written;
+      }
     }
     if (people_msg_.people().size() < 256) people_msg_.people().push_back(t);  // the IDL bound
   }
-  if (people_writer_->write(people_msg_)) status_.add_out();
+  if (people_writer_->write(people_msg_)) {
+    status_.add_out();
+    ++written;
+  }
+  return written;
 }
 
 RunSummary CameraNode::run_driven() {
@@ -284,6 +339,7 @@ RunSummary CameraNode::run_driven() {
     }
   }
   status_.set_state(msg::SERVICE_READY, head_reader_ ? "waiting for head states" : "waiting for vehicle states");
+  const bool eyes = driven_by_ == DrivenBy::kHeadEyes;
   const auto start = std::chrono::steady_clock::now();
   DrivenViews views;
   cv::Mat raw, formatted;
@@ -297,7 +353,8 @@ RunSummary CameraNode::run_driven() {
     if (!next_driven(views)) continue;
     status_.add_in();
     if (!running) {
-      status_.set_state(msg::SERVICE_RUNNING, head_reader_ ? "rendering the eyes from head states"
+      status_.set_state(msg::SERVICE_RUNNING, eyes           ? "rendering the eyes from head states"
+                                              : head_reader_ ? "rendering the plaza at each head state"
                                                            : "rendering from vehicle states");
       running = true;
     }
@@ -320,6 +377,7 @@ RunSummary CameraNode::run_driven() {
         ok = false;
         break;
       }
+      if (views.exposure_gain != 1.0) raw.convertTo(raw, -1, views.exposure_gain);  // saturates at 255
       std::string encoding;
       try {
         encoding = format_frame(raw, format_, formatted);
@@ -329,12 +387,13 @@ RunSummary CameraNode::run_driven() {
         break;
       }
       (eye == 0 ? info_msg_ : right_info_msg_).T_world_camera(convert::to_msg(views.T_world_camera[eye]));
-      outputs += publish(formatted, encoding, views.stamp_ns, eye, head_reader_ ? &views.pinhole[eye] : nullptr);
+      outputs += publish(formatted, encoding, views.stamp_ns, eye, eyes ? &views.pinhole[eye] : nullptr);
       if (s.last_format.empty()) {
         s.last_format = std::to_string(formatted.cols) + "x" + std::to_string(formatted.rows) + " " + encoding;
       }
     }
     if (ok) {
+      if (driven_by_ == DrivenBy::kHeadClock) outputs += publish_truth(views.stamp_ns, t_s);
       ++s.published;
       ++seq_;
     } else {
@@ -416,7 +475,7 @@ RunSummary CameraNode::run() {
     const int64_t stamp = time::wall_clock_ns();
     publish(formatted, encoding, stamp);
     // Ground truth of synthetic world scenes, with the frame's stamp (exact-stamp matching).
-    publish_truth(stamp);
+    (void)publish_truth(stamp, 0.0);
     ++seq_;
     status_.add_in();
     ++s.published;

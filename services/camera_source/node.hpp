@@ -35,6 +35,16 @@ struct RunSummary {
   std::string last_format;      ///< "768x576 bgr8"
 };
 
+/// What paces a synthetic world camera: nothing (a FrameSource at rate_hz), the vehicle state
+/// (city_forward), the head state rendered through the eyes (stereo_head), or the head state
+/// as the clock of a fixed camera (plaza_wide with clock_head_state_topic).
+enum class DrivenBy { kNone, kVehicleState, kHeadEyes, kHeadClock };
+[[nodiscard]] DrivenBy driven_by(const config::CameraSourceConfig& cfg);
+
+/// The stereo_head exposure model: brightness(t) · (reference_f_number / N)², 1 when the
+/// model is off (reference 0) or N is not a positive number.
+[[nodiscard]] double exposure_gain(const config::CameraSourceConfig::StereoHead& c, double aperture_f, double t_s);
+
 /// The CameraInfo topic: the config's, else the image topic's sibling ".../camera_info".
 [[nodiscard]] std::string camera_info_topic_for(const config::CameraSourceConfig& cfg);
 
@@ -70,13 +80,16 @@ class CameraNode {
     int count = 0;
     Eigen::Isometry3d T_world_camera[2];
     world::PinholeCamera pinhole[2];
+    double exposure_gain = 1.0;  ///< the eyes' exposure model (stereo_head), else 1
   };
   bool next_driven(DrivenViews& v);
-  /// Ground truth of world scenes for the frame just published: truth/people, truth/target.
-  void publish_truth(int64_t stamp_ns);
+  /// Ground truth of world scenes for the frame just published: truth/people, truth/target
+  /// (a FrameSource's last frame, or the driven world at t_s). Returns the messages written.
+  uint32_t publish_truth(int64_t stamp_ns, double t_s);
 
   config::CameraSourceConfig cfg_;
   app::ShutdownSignal& shutdown_;
+  DrivenBy driven_by_;
   std::unique_ptr<FrameSource> source_;  // null when driven by vehicle states
   std::unique_ptr<WorldView> driven_;     // synthetic:city_forward
   FrameFormat format_;
@@ -95,6 +108,7 @@ class CameraNode {
   msg::TargetTruth target_msg_;
   std::unique_ptr<dds::Writer<msg::PeopleTruthPubSubType>> people_writer_;  // world sources only
   std::vector<PersonState> people_;
+  std::vector<world::MoverState> movers_;
   msg::PeopleTruth people_msg_;
   msg::Image image_msg_;      // reused every frame: the data buffer keeps its capacity
   msg::CameraInfo info_msg_;

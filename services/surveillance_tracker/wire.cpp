@@ -67,6 +67,7 @@ void to_msg(const FrameResult& r, msg::TrackList& out) {
   out.confirmed(confirmed);
   out.lost(lost);
   out.tracks_dropped(static_cast<uint32_t>(r.tracks.size() - tracks.size()));
+  out.zone_events(static_cast<uint32_t>(r.events.size()));
 }
 
 void to_msg(const ZoneEvent& e, const std::string& area_name, msg::ZoneEvent& out) {

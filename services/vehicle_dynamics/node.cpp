@@ -1,5 +1,6 @@
 #include "services/vehicle_dynamics/node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -331,19 +332,48 @@ std::string DynamicsNode::apply_commands(DynamicsSummary& s) {
       },
       s);
   if (!why.empty() || !head_reader_) return why;
-  HeadCommand head;
   return take_commands(
       *head_reader_, cfg_.head().command_topic(),
       [&](const msg::HeadCommand& in) {
-        if (!from_msg(in, sim_.head()->state(), head)) return CommandOutcome::kRejectedInvalid;
-        const CommandOutcome r = sim_.set_head_command(head);
-        if (!got_head_command_ && (r == CommandOutcome::kAccepted || r == CommandOutcome::kClamped)) {
-          got_head_command_ = true;
-          ARGUS_INFO("gaze controller in control of the head");
+        // Lockstep: a command stamped later than this step waits for its stamp (the gaze
+        // controller sends the 10 ms commands of a whole frame interval at once, seed 001
+        // §2.3); its outcome is counted when it applies.
+        if (lockstep_ && in.header().stamp_ns() > sim_.stamp_ns()) {
+          pending_head_.push_back(in);
+          return CommandOutcome::kAccepted;
         }
-        return r;
+        return apply_head_command(in);
       },
       s);
+}
+
+CommandOutcome DynamicsNode::apply_head_command(const msg::HeadCommand& in) {
+  HeadCommand head;
+  if (!from_msg(in, sim_.head()->state(), head)) return CommandOutcome::kRejectedInvalid;
+  const CommandOutcome r = sim_.set_head_command(head);
+  if (!got_head_command_ && (r == CommandOutcome::kAccepted || r == CommandOutcome::kClamped)) {
+    got_head_command_ = true;
+    ARGUS_INFO("gaze controller in control of the head");
+  }
+  return r;
+}
+
+void DynamicsNode::apply_due_head_commands(DynamicsSummary& s) {
+  // In stamp order (stable: of two with one stamp the later sent wins, as on arrival).
+  std::stable_sort(pending_head_.begin(), pending_head_.end(), [](const msg::HeadCommand& a, const msg::HeadCommand& b) {
+    return a.header().stamp_ns() < b.header().stamp_ns();
+  });
+  size_t n = 0;
+  while (n < pending_head_.size() && pending_head_[n].header().stamp_ns() <= sim_.stamp_ns()) {
+    const CommandOutcome r = apply_head_command(pending_head_[n++]);
+    if (r != CommandOutcome::kAccepted && r != CommandOutcome::kClamped) {
+      // Counted once: take_commands counted it as applied when it was queued.
+      --s.commands;
+      ++s.rejected;
+      status_.add_input_error();
+    }
+  }
+  pending_head_.erase(pending_head_.begin(), pending_head_.begin() + static_cast<std::ptrdiff_t>(n));
 }
 
 DynamicsSummary DynamicsNode::run() {
@@ -416,7 +446,10 @@ DynamicsSummary DynamicsNode::run() {
       s.failure = why;
       break;
     }
-    for (int64_t i = 0; i < steps_per_state_; ++i) sim_.step();
+    for (int64_t i = 0; i < steps_per_state_; ++i) {
+      if (!pending_head_.empty()) apply_due_head_commands(s);
+      sim_.step();
+    }
   }
   s.simulated_s = time::ns_to_s(sim_.stamp_ns());
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -6,6 +6,7 @@
 // step k done, with the commands they sent for it.
 
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "argus/msg/headPubSubTypes.h"
@@ -96,6 +97,10 @@ class DynamicsNode {
   bool took_off_ = false;
   bool landed_after_flight_ = false;
   bool got_head_command_ = false;
+  /// Lockstep head commands stamped after the current step, applied at their stamps.
+  std::vector<msg::HeadCommand> pending_head_;
+  CommandOutcome apply_head_command(const msg::HeadCommand& in);
+  void apply_due_head_commands(DynamicsSummary& s);
 };
 
 }  // namespace argus::dynamics

@@ -13,6 +13,7 @@
 #include "common/core/error.hpp"
 #include "common/vision/image.hpp"
 #include "services/binocular_tracker/core/image_check.hpp"
+#include "services/vehicle_dynamics/core/head_plant.hpp"
 
 namespace argus::gaze {
 
@@ -272,6 +273,17 @@ double ApertureClimber::step(double aperture_f_number, double variance) {
     return target_;
   }
   return propose();
+}
+
+PolynomialFit ideal_lens_depth_model(int order, double focus_min_dpt, double focus_max_dpt) {
+  std::vector<LensSample> table;
+  for (int i = 0; i <= 20; ++i) {
+    const double foc = focus_min_dpt + (focus_max_dpt - focus_min_dpt) * i / 20.0;
+    for (double zoom = 12.5; zoom <= 75.0; zoom += 12.5) {
+      table.push_back({foc, zoom, dynamics::focus_distance_m(foc)});
+    }
+  }
+  return fit_bivariate_polynomial(order, table);
 }
 
 }  // namespace argus::gaze

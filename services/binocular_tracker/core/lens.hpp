@@ -75,6 +75,11 @@ struct PolynomialFit {
 /// Throws argus::Error (usage) for an order outside [0, kMaxOrder].
 [[nodiscard]] PolynomialFit fit_bivariate_polynomial(int order, std::span<const LensSample> samples);
 
+/// The calibration table of the head plant's ideal lens (focused distance = 1 / focus [dpt],
+/// dynamics::focus_distance_m) over focus [min, max] dpt (21 settings) and zoom 12.5-75 mm
+/// (every 12.5 mm), fitted by eq. (19) of `order`: the table a config without one stands for.
+[[nodiscard]] PolynomialFit ideal_lens_depth_model(int order, double focus_min_dpt, double focus_max_dpt);
+
 struct AutoFocusParams {
   /// The focus setting range searched [foc_p unit]. Default: the plant's focus axis, seed 001
   /// Table 1 [1 … ∞] m = [0 … 1] dpt. min < max.

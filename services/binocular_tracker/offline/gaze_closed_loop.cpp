@@ -119,17 +119,6 @@ world::Box pillar(double x_m, double y_m, double side_m, double height_m) {
   return b;
 }
 
-PolynomialFit ideal_lens_depth_model(int order, double focus_min_dpt, double focus_max_dpt) {
-  std::vector<LensSample> table;
-  for (int i = 0; i <= 20; ++i) {
-    const double foc = focus_min_dpt + (focus_max_dpt - focus_min_dpt) * i / 20.0;
-    for (double zoom = 12.5; zoom <= 75.0; zoom += 12.5) {
-      table.push_back({foc, zoom, dynamics::focus_distance_m(foc)});
-    }
-  }
-  return fit_bivariate_polynomial(order, table);
-}
-
 GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoopObserver& observer) {
   if (!(params.physics_rate_hz > 0.0) || !(params.frame_rate_hz > 0.0) ||
       !(params.duration_s > 0.0)) {

@@ -80,9 +80,6 @@ struct GazeLoopParams {
 /// A thin pillar standing on the ground, centred at (x, y).
 [[nodiscard]] world::Box pillar(double x_m, double y_m, double side_m = 0.12, double height_m = 2.5);
 
-/// The lens calibration table of the plant's ideal lens (focused distance = 1 / focus [dpt])
-/// over focus [min, max] dpt and zoom [12.5, 75] mm, fitted by eq. (19) of `order`.
-[[nodiscard]] PolynomialFit ideal_lens_depth_model(int order, double focus_min_dpt, double focus_max_dpt);
 
 struct GazeLoopFrame {
   double t_s = 0.0;
