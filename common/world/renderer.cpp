@@ -1,10 +1,15 @@
 #include "common/world/renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
-#if defined(__SSE2__)
+// SSE2 (every x86-64) for the span set-up, shading and sky search; the portable scalar code
+// gives the same bytes (build with -DARGUS_WORLD_NO_SSE2 to check it with the digests of
+// tests/bench/render_bench --digest).
+#if defined(__SSE2__) && !defined(ARGUS_WORLD_NO_SSE2)
+#define ARGUS_WORLD_SSE2 1
 #include <emmintrin.h>
 #endif
 
@@ -360,20 +365,48 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
   const uint32_t tb = tint(0), tg = tint(1), tr = tint(2);
 
   const auto faw = static_cast<float>(aw), fau = static_cast<float>(au), fav = static_cast<float>(av);
-#if defined(__SSE2__)
+#ifdef ARGUS_WORLD_SSE2
   const __m128 vfaw = _mm_set1_ps(faw);
+  // Shading in float lanes (B, G, R, -): channel * d * tint / 65536 with the division folded
+  // into the tint (a power of two: exact). channel * d < 2^24 is exact in float, and so is
+  // the whole product while it is below 2^24, so truncation gives (channel * d * tint) >> 16
+  // exactly; from 2^24 on (above 255 * 65536) both saturate to 255.
+  const __m128 vtint = _mm_setr_ps(static_cast<float>(tb) * 0x1p-16F, static_cast<float>(tg) * 0x1p-16F,
+                                   static_cast<float>(tr) * 0x1p-16F, 0.0F);
+  const __m128 v255 = _mm_set1_ps(255.0F);
+  const __m128i zero = _mm_setzero_si128();
 #endif
+  // Polygon edges oriented downwards (ya < yb, or left to right when horizontal), once per
+  // quad instead of once per row; the crossing x per row is the same expression.
+  struct Edge {
+    double xa, ya, yb, dx, dy;
+  };
+  Edge edges[8];
+  for (int k = 0; k < n; ++k) {
+    double xa = px[k], ya = py[k], xb = px[(k + 1) % n], yb = py[(k + 1) % n];
+    if (ya > yb || (ya == yb && xa > xb)) {
+      std::swap(xa, xb);
+      std::swap(ya, yb);
+    }
+    edges[k] = {xa, ya, yb, xb - xa, yb - ya};
+  }
+  // Rows are drawn in spans of up to kSpan pixels (below).
+  constexpr int kSpan = 8;
+  constexpr float kCoordLimit = 1e9F;  // keeps float-to-int conversions defined
+  // 1 / (pixels - 1) of a span, 0 for one pixel: a table instead of a division per span
+  // (constant evaluation rounds the quotient as the division at run time does).
+  static constexpr std::array<float, kSpan> kInvSteps = [] {
+    std::array<float, kSpan> a{};
+    for (int k = 1; k < kSpan; ++k) a[static_cast<size_t>(k)] = 1.0F / static_cast<float>(k);
+    return a;
+  }();
   for (int j = j0; j < j1; ++j) {
     const double y = j;
     double xl = std::numeric_limits<double>::infinity(), xr = -xl;
     for (int k = 0; k < n; ++k) {
-      double xa = px[k], ya = py[k], xb = px[(k + 1) % n], yb = py[(k + 1) % n];
-      if (ya > yb || (ya == yb && xa > xb)) {
-        std::swap(xa, xb);
-        std::swap(ya, yb);
-      }
-      if (ya <= y && y < yb) {
-        const double x = xa + (y - ya) * (xb - xa) / (yb - ya);
+      const Edge& e = edges[k];
+      if (e.ya <= y && y < e.yb) {
+        const double x = e.xa + (y - e.ya) * e.dx / e.dy;
         xl = std::min(xl, x);
         xr = std::max(xr, x);
       }
@@ -385,7 +418,7 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
     const auto rw = static_cast<float>(bw * y + cw);
     const auto ru = static_cast<float>(bu * y + cu);
     const auto rv = static_cast<float>(bv * y + cv_);
-#if defined(__SSE2__)
+#ifdef ARGUS_WORLD_SSE2
     const __m128 vrw = _mm_set1_ps(rw);
 #endif
     float* zrow = inv_depth_.data() + static_cast<size_t>(j) * static_cast<size_t>(W);
@@ -393,8 +426,6 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
     // Spans of up to kSpan pixels: texture coordinates exact (perspective-divided) at both
     // ends and affine between, one mip level per span (from the farther end); the inverse
     // depth is exact at every pixel.
-    constexpr int kSpan = 8;
-    constexpr float kCoordLimit = 1e9F;  // keeps float-to-int conversions defined
     for (int s0 = i0; s0 < i1; s0 += kSpan) {
       const int n_span = std::min(kSpan, i1 - s0);
       const int last = s0 + n_span - 1;
@@ -406,7 +437,7 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
       uint32_t visible = 0;
       const float* zspan = zrow + s0;
       if (n_span == kSpan) {
-#if defined(__SSE2__)
+#ifdef ARGUS_WORLD_SSE2
         // Two groups of four lanes: the same IEEE single operations as the scalar code
         // (int to float, multiply, add; no fused multiply-add), so the same values.
         const __m128i lane = _mm_add_epi32(_mm_set1_epi32(s0), _mm_setr_epi32(0, 1, 2, 3));
@@ -432,7 +463,8 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
       }
       if (visible == 0) continue;
       const auto fa = static_cast<float>(s0), fb = static_cast<float>(last);
-      const float wa = std::max(faw * fa + rw, 1e-20F), wb = std::max(faw * fb + rw, 1e-20F);
+      // wpx[] holds faw * x + rw of both ends already.
+      const float wa = std::max(wpx[0], 1e-20F), wb = std::max(wpx[n_span - 1], 1e-20F);
       const float za = 1.0F / wa, zb = 1.0F / wb;
       const float ua = std::clamp((fau * fa + ru) * za, -kCoordLimit, kCoordLimit);
       const float va = std::clamp((fav * fa + rv) * za, -kCoordLimit, kCoordLimit);
@@ -445,13 +477,13 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
       const uint32_t* blevel = base + mt.level_offset[static_cast<size_t>(lb)];
       const int dsize_log2 = kDetailLog2 - ld, dm = (1 << dsize_log2) - 1;
       const uint8_t* dlevel = det + det_off[ld];
-      const float inv_n = last > s0 ? 1.0F / static_cast<float>(last - s0) : 0.0F;
+      const float inv_n = kInvSteps[static_cast<size_t>(last - s0)];
       const float du = (ub - ua) * inv_n, dv = (vb - va) * inv_n;
       // Texel indices of the whole span first: the texture coordinates are the same running
       // sums as in a pixel-by-pixel walk (u += du), then truncation and index arithmetic
       // four lanes at a time (the shifts and masks are uniform over the span).
       uint32_t bidx[kSpan], didx[kSpan];
-#if defined(__SSE2__)
+#ifdef ARGUS_WORLD_SSE2
       {
         // The running sums in registers (storing them one by one and loading them four at
         // a time would stall on store forwarding). Lanes past the end of a short span are
@@ -489,20 +521,34 @@ void Renderer::draw(const Quad& q, const Matrix3d& R_cw, const Vector3d& t_wc,
 #endif
       uint8_t* cspan = crow + 3 * s0;
       float* zw = zrow + s0;
-      auto shade = [&](int k) {
+      // wide: store 4 bytes, the 4th being the next pixel's blue, which the caller writes
+      // next (one store instead of two).
+      auto shade = [&](int k, bool wide) {
         const uint32_t t = blevel[bidx[k]];
         const uint32_t d = dlevel[didx[k]] + 128U;
         uint8_t* px3 = cspan + 3 * k;
+#ifdef ARGUS_WORLD_SSE2
+        const __m128i ch = _mm_unpacklo_epi16(
+            _mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(t)), zero), zero);
+        const __m128 x = _mm_min_ps(
+            _mm_mul_ps(_mm_mul_ps(_mm_cvtepi32_ps(ch), _mm_set1_ps(static_cast<float>(d))), vtint), v255);
+        const __m128i r = _mm_cvttps_epi32(x);
+        const auto packed = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(r, r), r)));
+        std::memcpy(px3, &packed, wide ? 4 : 3);  // little endian: B, G, R
+#else
+        (void)wide;
         px3[0] = static_cast<uint8_t>(std::min(255U, ((t & 255U) * d * tb) >> 16U));
         px3[1] = static_cast<uint8_t>(std::min(255U, (((t >> 8U) & 255U) * d * tg) >> 16U));
         px3[2] = static_cast<uint8_t>(std::min(255U, (((t >> 16U) & 255U) * d * tr) >> 16U));
+#endif
         zw[k] = wpx[k];
       };
       if (visible == (1U << kSpan) - 1U) {  // the common case: no test per pixel
-        for (int k = 0; k < kSpan; ++k) shade(k);
+        for (int k = 0; k < kSpan - 1; ++k) shade(k, true);
+        shade(kSpan - 1, false);
       } else {
         for (int k = 0; k < n_span; ++k) {
-          if ((visible & (1U << k)) != 0U) shade(k);
+          if ((visible & (1U << k)) != 0U) shade(k, false);
         }
       }
     }
@@ -521,30 +567,48 @@ void Renderer::finish(const Matrix3d& R_wc, const PinholeCamera& cam, double t_s
   const uint64_t frame_key = detail::hash_combine(world_.scene().seed, t_bits);
   const auto noise_q16 = static_cast<int32_t>(std::lround(params_.noise_stddev / 147.8 * 65536.0));
   const double ifx = 1.0 / cam.fx_px, ify = 1.0 / cam.fy_px;
+  // The terms of the sky ray that depend on the column only, once per frame rather than per
+  // sky pixel (the same float expressions, so the same values).
+  const auto dzx = static_cast<float>(R_wc(2, 0) * ifx);
+  sky_columns_.resize(static_cast<size_t>(W));
+  for (int i = 0; i < W; ++i) {
+    const float xn = static_cast<float>((i - cam.cx_px) * ifx);
+    sky_columns_[static_cast<size_t>(i)] = {dzx * static_cast<float>(i), xn * xn};
+  }
   for (int j = 0; j < H; ++j) {
     const float* zrow = inv_depth_.data() + static_cast<size_t>(j) * static_cast<size_t>(W);
     uint8_t* crow = bgr.ptr<uint8_t>(j);
     const double yn = (j - cam.cy_px) * ify;
     // World z of the ray (x_n, y_n, 1) is linear in x_n; its squared length is quadratic.
     const auto dz0 = static_cast<float>(R_wc(2, 1) * yn + R_wc(2, 2) - R_wc(2, 0) * cam.cx_px * ifx);
-    const auto dzx = static_cast<float>(R_wc(2, 0) * ifx);
     const auto len0 = static_cast<float>(yn * yn + 1.0);
+    // Sky, gain and noise in separate passes over the row (each pixel's result is the same
+    // as with the three steps in one loop): the common frame without gain or noise then
+    // costs only the search for undrawn pixels, four at a time.
     for (int i = 0; i < W; ++i) {
-      uint8_t* p = crow + 3 * i;
+#ifdef ARGUS_WORLD_SSE2
+      if ((i & 3) == 0 && i + 4 <= W &&
+          _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(zrow + i), _mm_setzero_ps())) == 0) {
+        i += 3;  // no sky among these four
+        continue;
+      }
+#endif
       if (zrow[i] == 0.0F) {
-        const float xn = static_cast<float>((i - cam.cx_px) * ifx);
-        const float s = (dz0 + dzx * static_cast<float>(i)) / std::sqrt(len0 + xn * xn);
+        uint8_t* p = crow + 3 * i;
+        const SkyColumn& col = sky_columns_[static_cast<size_t>(i)];
+        const float s = (dz0 + col.dz) / std::sqrt(len0 + col.xn2);
         const int k = std::clamp(static_cast<int>((s + 1.0F) * (0.5F * kSkyLut)), 0, kSkyLut - 1);
         p[0] = sky.bgr[k][0];
         p[1] = sky.bgr[k][1];
         p[2] = sky.bgr[k][2];
       }
-      if (gain) {
-        p[0] = gain_lut_[p[0]];
-        p[1] = gain_lut_[p[1]];
-        p[2] = gain_lut_[p[2]];
-      }
-      if (noise) {
+    }
+    if (gain) {
+      for (int c = 0; c < 3 * W; ++c) crow[c] = gain_lut_[crow[c]];
+    }
+    if (noise) {
+      for (int i = 0; i < W; ++i) {
+        uint8_t* p = crow + 3 * i;
         const uint64_t idx = static_cast<uint64_t>(j) * static_cast<uint64_t>(W) + static_cast<uint64_t>(i);
         const uint64_t h1 = detail::mix64(frame_key + 2U * idx);
         const uint64_t h2 = detail::mix64(frame_key + 2U * idx + 1U);

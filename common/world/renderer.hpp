@@ -105,6 +105,12 @@ class Renderer {
   std::vector<Item> box_items_, ground_items_;
   std::vector<MoverState> movers_;
   std::vector<float> inv_depth_;  ///< 1 / z per pixel, 0 = nothing drawn
+  /// Per image column, for the sky in finish(): the x-dependent terms of the view ray.
+  struct SkyColumn {
+    float dz;   ///< world z of the ray (x_n, y_n, 1), the part linear in the column
+    float xn2;  ///< x_n^2
+  };
+  std::vector<SkyColumn> sky_columns_;
   uint8_t gain_lut_[256] = {};
 };
 

@@ -107,8 +107,8 @@ float cell_hash(uint64_t seed, int ci, int cj) {
 struct Rgb {
   float r, g, b;
 };
-// std::clamp(std::lround(v), 0L, 255L) without the library call (a third of the texture
-// set-up time went to lroundf): v + 0.5 is exact in double for |v| < 2^28 (beyond, only the
+// std::clamp(std::lround(v), 0L, 255L) without the library call (an out-of-line lroundf per
+// channel and texel): v + 0.5 is exact in double for any float below 2^52 (beyond, only the
 // clamp matters), and its floor is lround(v) for v >= 0 (halves away from zero); everything
 // below 0.5 rounds to 0 or less and clamps to 0.
 uint32_t to_byte(float v) {

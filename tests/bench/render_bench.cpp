@@ -2,9 +2,16 @@
 // city view (UAV in a street, 10 m up, looking along it) and a plaza view (surveillance
 // camera 8 m up, 90 degree field of view, looking down), beside baselines measured in the
 // same run on the same machine: cv::remap of a 640x480 BGR texture (bilinear, one lookup per
-// pixel) and a memset + copy of the frame. Target (issue): 640x480 in at most 5 ms.
+// pixel) and a memset + copy of the frame. Target (issue): 640x480 in at most 5 ms. Also the
+// time to generate the textures (once per Renderer).
 //
-//   build/bench/render_bench [--repeats 50] [--save DIR]   (--save writes the views as PNG)
+//   build/bench/render_bench [--repeats 50] [--save DIR] [--view NAME]
+//                                 (--save writes the views as PNG; --view: only views whose
+//                                  name contains NAME, e.g. for perf)
+//   build/bench/render_bench --digest          (no timing: one FNV-1a digest per rendered
+//                                               frame, colour and depth, and per texture set)
+// --digest is the regression check for renderer optimisations that must not change a single
+// pixel: record its output before a change, compare (diff) after.
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
@@ -15,12 +22,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "common/world/hash.hpp"
 #include "common/world/renderer.hpp"
 #include "world.pb.h"
 
@@ -60,6 +69,178 @@ struct View {
   double speed_mps;  // the camera moves along its heading between frames (30 Hz)
 };
 
+// FNV-1a, 64 bit.
+uint64_t fnv1a(const void* data, size_t n, uint64_t h = 0xcbf29ce484222325ULL) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  for (size_t k = 0; k < n; ++k) {
+    h ^= p[k];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+uint64_t mat_digest(const cv::Mat& m) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (int j = 0; j < m.rows; ++j) h = fnv1a(m.ptr(j), m.cols * m.elemSize(), h);
+  return h;
+}
+
+// Prints a digest line per frame for a fixed, wide set of scenes, render params, intrinsics,
+// poses (hand-picked ones: along streets, near walls, at the ground, among people, inside
+// boxes, below ground; plus seeded random ones) and times, with and without depth; and per
+// texture set for a few seeds. The last line digests all lines.
+int run_digest() {
+  namespace w = argus::world;
+  uint64_t all = 0xcbf29ce484222325ULL;
+  auto line = [&all](const std::string& s) {
+    std::printf("%s\n", s.c_str());
+    all = fnv1a(s.data(), s.size(), all);
+  };
+  char buf[512];
+  for (const uint64_t seed : {1ULL, 2ULL, 77ULL, 123456789ULL}) {
+    const w::TextureSet ts(seed);
+    uint64_t h = fnv1a(ts.detail().data(), ts.detail().size());
+    for (int m = 0; m < w::kMaterialCount; ++m) {
+      const auto& mt = ts.material(static_cast<w::Material>(m));
+      h = fnv1a(mt.texels.data(), mt.texels.size() * sizeof(uint32_t), h);
+      h = fnv1a(mt.level_offset.data(), sizeof mt.level_offset, h);
+      h = fnv1a(&mt.texels_per_m_log2, sizeof mt.texels_per_m_log2, h);
+    }
+    for (int l = 0; l < w::kDetailLevels; ++l) {
+      const uint32_t o = ts.detail_level_offset(l);
+      h = fnv1a(&o, sizeof o, h);
+    }
+    std::snprintf(buf, sizeof buf, "textures seed %llu %016llx", static_cast<unsigned long long>(seed),
+                  static_cast<unsigned long long>(h));
+    line(buf);
+  }
+
+  struct Pose {
+    Eigen::Vector3d p;
+    double yaw, pitch, roll, t;
+  };
+  struct Case {
+    std::string name;
+    argus::config::WorldConfig config;
+    std::vector<Pose> poses;
+  };
+  std::vector<Case> cases;
+  {
+    Case c;
+    c.name = "city";
+    c.poses = {{{48.0, 6.0, 10.0}, M_PI / 2, 0.15, 0.0, 0.0},
+               {{48.0, 6.0, 10.0}, M_PI / 2, 0.15, 0.0, 1.0 / 30},
+               {{48.0, 30.0, 10.0}, M_PI / 2, 0.15, 0.0, 0.8},
+               {{48.0, 6.0, 3.0}, M_PI / 2, 0.05, 0.0, 0.0},
+               {{48.0, 6.0, 1.0}, 0.3, 0.6, 0.1, 2.0},        // low, at the ground
+               {{48.0, 6.0, 10.0}, 1.0, M_PI / 2, 0.0, 0.0},  // straight down
+               {{44.5, 20.0, 5.0}, M_PI, 0.0, 0.0, 0.0},      // near a facade
+               {{44.1, 20.0, 5.0}, M_PI + 0.4, -0.2, 0.3, 0.0},
+               {{20.0, 20.0, 5.0}, 0.0, 0.0, 0.0, 0.0},       // inside a building
+               {{48.0, 6.0, -1.0}, 0.5, 0.1, 0.0, 0.0},       // below ground
+               {{100.0, -50.0, 60.0}, 0.8, 0.4, 0.0, 3.0},    // high above, outside
+               {{48.0, 6.0, 10.0}, 2.0, -0.5, 0.0, 0.0},      // looking up: sky
+               {{0.0, 0.0, 2.0}, 0.785, 0.02, -0.05, 5.0}};   // junction
+    cases.push_back(c);
+  }
+  {
+    Case c;
+    c.name = "plaza";
+    c.config.set_scene(argus::config::WorldConfig::PLAZA);
+    c.poses = {{{-20.0, -15.0, 8.0}, std::atan2(15.0, 20.0), 0.45, 0.0, 0.0},
+               {{-20.0, -15.0, 8.0}, std::atan2(15.0, 20.0), 0.45, 0.0, 7.3},
+               {{0.0, 0.0, 1.6}, 0.0, 0.0, 0.0, 2.0},          // eye height among people
+               {{0.0, 0.0, 1.6}, 2.1, 0.1, 0.0, 11.0},
+               {{5.0, -3.0, 1.6}, -1.0, 0.2, 0.0, 20.0},
+               {{0.0, 0.0, 30.0}, 0.0, M_PI / 2, 0.0, 4.0},    // overhead
+               {{19.0, 0.0, 1.5}, 0.0, 0.0, 0.0, 0.0},         // against the wall
+               {{-10.0, 8.0, 0.3}, 0.7, 0.3, 0.2, 33.3}};
+    cases.push_back(c);
+  }
+  {
+    Case c;
+    c.name = "course";
+    c.config.set_scene(argus::config::WorldConfig::OBSTACLE_COURSE);
+    c.poses = {{{2.0, 0.0, 1.5}, 0.0, 0.05, 0.0, 0.0},
+               {{2.0, 0.0, 1.5}, 0.0, 0.05, 0.0, 1.0 / 30},
+               {{25.0, 0.0, 1.5}, 0.0, 0.05, 0.0, 3.0},   // under the ceiling, mover ahead
+               {{30.0, -2.0, 1.0}, 0.3, 0.0, 0.0, 6.0},   // near the crossing object
+               {{44.0, -1.0, 1.5}, 0.0, 0.0, 0.0, 0.0},   // at the frontal obstacle
+               {{10.0, 4.8, 2.0}, M_PI / 2, 0.0, 0.0, 0.0},  // nose at a wall
+               {{10.0, 0.0, 1.5}, -0.7, 0.8, -0.3, 9.0}};
+    cases.push_back(c);
+  }
+  // Seeded random poses in each scene, times in [0, 60) s.
+  argus::world::detail::Rng rng(20240607);
+  for (auto& c : cases) {
+    const argus::world::World world(c.config);
+    const Eigen::Vector3d lo = world.bounds_min_m(), hi = world.bounds_max_m();
+    for (int k = 0; k < 12; ++k) {
+      Pose p;
+      p.p = {rng.uniform(std::max(lo.x(), -60.0), std::min(hi.x(), 260.0)),
+             rng.uniform(std::max(lo.y(), -60.0), std::min(hi.y(), 260.0)), rng.uniform(0.2, 25.0)};
+      p.yaw = rng.uniform(-M_PI, M_PI);
+      p.pitch = rng.uniform(-0.6, 1.4);
+      p.roll = rng.uniform(-0.4, 0.4);
+      p.t = rng.uniform(0.0, 60.0);
+      c.poses.push_back(p);
+    }
+  }
+
+  std::vector<argus::world::PinholeCamera> cams;
+  for (const auto& size : {cv::Size(320, 240), cv::Size(640, 480)}) {
+    for (const double hfov_deg : {60.0, 90.0}) {
+      cams.push_back(argus::world::pinhole_from_hfov(size.width, size.height, hfov_deg * M_PI / 180.0));
+    }
+  }
+  {
+    argus::world::PinholeCamera c;  // odd size, fx != fy, off-centre principal point
+    c.width_px = 97;
+    c.height_px = 61;
+    c.fx_px = 70.0;
+    c.fy_px = 64.5;
+    c.cx_px = 40.25;
+    c.cy_px = 33.7;
+    cams.push_back(c);
+    c.width_px = 752;  // stereo-head-like: long lens
+    c.height_px = 480;
+    c.fx_px = c.fy_px = 1400.0;
+    c.cx_px = 375.5;
+    c.cy_px = 239.5;
+    cams.push_back(c);
+  }
+
+  for (const auto& c : cases) {
+    const argus::world::World world(c.config);
+    for (int variant = 0; variant < 2; ++variant) {
+      argus::world::RenderParams params = argus::world::render_params(c.config);
+      if (variant == 1) {
+        params.noise_stddev = 3.5;
+        params.exposure_gain = 1.3;
+        params.near_clip_m = 0.4;
+      }
+      argus::world::Renderer renderer(world, params);
+      cv::Mat img, depth;
+      for (size_t pi = 0; pi < c.poses.size(); ++pi) {
+        const Pose& p = c.poses[pi];
+        const auto T = argus::world::camera_pose(p.p, p.yaw, p.pitch, p.roll);
+        for (size_t ci = 0; ci < cams.size(); ++ci) {
+          if (variant == 1 && ci % 2 == 1) continue;
+          const bool with_depth = (pi + ci) % 2 == 0;
+          const auto st = renderer.render(T, cams[ci], p.t, img, with_depth ? &depth : nullptr);
+          std::snprintf(buf, sizeof buf, "%s v%d pose %2zu cam %zu status %d bgr %016llx depth %016llx",
+                        c.name.c_str(), variant, pi, ci, static_cast<int>(st),
+                        static_cast<unsigned long long>(mat_digest(img)),
+                        static_cast<unsigned long long>(with_depth ? mat_digest(depth) : 0));
+          line(buf);
+        }
+      }
+    }
+  }
+  std::snprintf(buf, sizeof buf, "all %016llx", static_cast<unsigned long long>(all));
+  line(buf);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,7 +249,12 @@ int main(int argc, char** argv) {
   std::string save_dir;
   app.add_option("--repeats", repeats, "timed runs per case (median reported)")->check(CLI::PositiveNumber);
   app.add_option("--save", save_dir, "write each view as PNG into this folder");
+  std::string only_view;
+  app.add_option("--view", only_view, "time only the views whose name contains this");
+  bool digest = false;
+  app.add_flag("--digest", digest, "print digests of a fixed set of frames and textures, no timing");
   CLI11_PARSE(app, argc, argv);
+  if (digest) return run_digest();
 
   cv::setNumThreads(1);
 
@@ -132,9 +318,17 @@ int main(int argc, char** argv) {
     views.push_back(v);
   }
 
+  // Texture generation: once per Renderer (every camera, test and mission start pays it).
+  const Timing tex = time_ms(3, [](int r) {
+    const argus::world::TextureSet ts(static_cast<uint64_t>(r) + 1U);
+    if (ts.detail().empty()) std::abort();
+  });
+  std::printf("TextureSet (min / median ms): %.3f / %.3f\n", tex.min_ms, tex.median_ms);
+
   std::printf("%-16s %-8s %10s %10s %12s %12s\n", "view", "size", "min ms", "median ms",
               "min/remap", "min/copy");
   for (const auto& view : views) {
+    if (view.name.find(only_view) == std::string::npos) continue;
     const argus::world::World world(view.config);
     argus::world::Renderer renderer(world, argus::world::render_params(view.config));
     const Eigen::Vector3d heading(std::cos(view.yaw_rad), std::sin(view.yaw_rad), 0.0);
