@@ -30,5 +30,7 @@ Command add_kinematics(CLI::App& app);
 Command add_report(CLI::App& app);
 /// The `tracks` subcommand of `argus report` (report_tracks_command.cpp); its Command runs it.
 Command add_report_tracks(CLI::App& report);
+/// argus report gaze RECORDING [-o PICTURE.png] [--world WORLD.pbtxt] (report_gaze_command.cpp).
+Command add_report_gaze(CLI::App& report);
 
 }  // namespace argus::cli

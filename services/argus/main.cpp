@@ -5,6 +5,7 @@
 //   argus flow A.png B.png --out F.flo        optical flow between two frames
 //   argus kinematics tolerance --head H --plans P   tolerance plans of a stereo head
 //   argus report mission RUN.mcap -o MAP.png  what a recorded UAV mission did, as a picture
+//   argus report gaze RUN.mcap -o GAZE.png    what the binocular head did in a surveillance run
 //   argus --help                              every subcommand
 
 #include <iostream>
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   commands.emplace_back(flow, argus::cli::add_flow(*flow));
   auto* kinematics = app.add_subcommand("kinematics", "Kinematic tolerance analysis of a stereo head (seed 000)");
   commands.emplace_back(kinematics, argus::cli::add_kinematics(*kinematics));
-  auto* report = app.add_subcommand("report", "Summaries and pictures of recorded runs: mission");
+  auto* report = app.add_subcommand("report", "Summaries and pictures of recorded runs: mission, tracks, gaze");
   commands.emplace_back(report, argus::cli::add_report(*report));
   try {
     app.parse(argc, argv);

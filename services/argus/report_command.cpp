@@ -119,8 +119,12 @@ Command add_report(CLI::App& app) {
   mission->footer("Prints `result: reached|collided|timeout`, time, path length and landing_error_m, then the\n"
                   "junction decisions. Exit 0 when the recording could be read, whatever the result.");
   const Command tracks = add_report_tracks(app);
-  return [o, mission, tracks]() -> int {
-    if (!mission->parsed()) return tracks();
+  const Command gaze = add_report_gaze(app);
+  return [o, mission, tracks, gaze]() -> int {
+    if (!mission->parsed()) {
+      const int code = tracks();
+      return code >= 0 ? code : gaze();
+    }
     ReadCounts counts;
     nav::report::MissionLog log = read_mission(o->file, counts);
     nav::report::rebase_times(log);

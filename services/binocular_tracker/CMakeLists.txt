@@ -52,6 +52,12 @@ target_include_directories(gaze_wire PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gaze_wire PUBLIC gaze_core argus_msgs)
 argus_warnings(gaze_wire)
 
+# `argus report gaze`: summary and picture of a recorded run, truth from the world. No DDS.
+add_library(gaze_report STATIC report/gaze_report.cpp)
+target_include_directories(gaze_report PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_report PUBLIC argus_world argus_viz argus_core Eigen3::Eigen ${OpenCV_LIBS})
+argus_warnings(gaze_report)
+
 # The DDS node and argus-gaze.
 add_library(gaze_node STATIC node.cpp)
 target_include_directories(gaze_node PUBLIC ${CMAKE_SOURCE_DIR})

@@ -95,6 +95,8 @@ GazeTrackerSetup setup_of(const config::BinocularTrackerConfig& cfg) {
   ap.initial_step = l.aperture_initial_step();
   ap.min_step = l.aperture_min_step();
   ap.restart_relative_change = l.aperture_restart_relative_change();
+  t.aperture_tracking_every_n_frames = static_cast<int>(l.aperture_tracking_every_n_frames());
+  t.aperture_tracking_max_step = l.aperture_tracking_max_step();
 
   s.gaze.cross_check.max_distance_m = cfg.cross_check().max_distance_m();
   s.gaze.cross_check.min_consecutive = static_cast<int>(cfg.cross_check().min_consecutive());

@@ -1,6 +1,7 @@
 // argus-camera: publishes camera images (Image + CameraInfo) from a video file, an image
 // folder, a V4L2 device or a synthetic scene.
 
+#include <filesystem>
 #include <iostream>
 
 #include "common/app/service_cli.hpp"
@@ -56,6 +57,13 @@ int main(int argc, char** argv) {
     argus::config::LoadedConfig loaded;
     if (cli.load(&cfg, &loaded)) return 0;
     check_config(cfg, loaded);
+    if (!cfg.world_file().empty()) {
+      loaded.check(!cfg.has_world(), "world_file", "set world or world_file, not both");
+      std::filesystem::path file(cfg.world_file());
+      if (file.is_relative() && !loaded.path().empty()) file = std::filesystem::path(loaded.path()).parent_path() / file;
+      argus::config::LoadedConfig loaded_world;
+      argus::config::load(file.string(), {}, cfg.mutable_world(), &loaded_world);
+    }
     argus::log::set_service_name(cfg.name());
     const uint32_t domain = argus::dds::resolve_domain(cli.domain_flag(), cfg.dds().domain_id());
 

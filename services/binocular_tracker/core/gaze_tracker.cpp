@@ -119,6 +119,8 @@ void validate(const GazeTrackerParams& p) {
               p.aperture_roi_fraction <= 1.0,
           "aperture_roi_fraction", "must be in (0, 1]");
   require(p.fovea_crop_px >= 8, "fovea_crop_px", "must be >= 8");
+  require(p.aperture_tracking_every_n_frames >= 0, "aperture_tracking_every_n_frames", "must be >= 0");
+  require(p.aperture_tracking_max_step > 0.0, "aperture_tracking_max_step", "must be > 0");
 }
 
 GazeTracker::GazeTracker(const GazeTrackerSetup& setup)
@@ -206,6 +208,14 @@ bool GazeTracker::measure_flow(const EyeIntrinsics& lk, const EyeIntrinsics& rk,
   const double dt = time::ns_to_s(c.stamp_ns - a.stamp_ns) / 2.0;
   const kinematics::HeadAngles q = head_angles(b.head);
   const HeadRates rates = joint_rates(b.head);
+  // The flow compares grey levels across the three frames (eq. (10) differences them): frames
+  // taken at different apertures differ in brightness everywhere and would read as motion.
+  // Across an aperture change the velocity is not measured (the filters predict).
+  const double tol = setup_.tracker.aperture_reached_tolerance;
+  const double ap = a.head.lens.aperture_f_number;
+  const bool same_exposure = std::fabs(b.head.lens.aperture_f_number - ap) <= tol &&
+                             std::fabs(c.head.lens.aperture_f_number - ap) <= tol;
+  if (!same_exposure) ++counters_.exposure_changes;
   std::array<EyeMeasurement, 2> m{};
   for (Eye eye : {Eye::kLeft, Eye::kRight}) {
     const bool left = eye == Eye::kLeft;
@@ -215,6 +225,12 @@ bool GazeTracker::measure_flow(const EyeIntrinsics& lk, const EyeIntrinsics& rk,
         head_induced_image_velocity(setup_.geometry, q, rates, eye, Eigen::Vector2d::Zero(),
                                     range_m, f);
     if (p.status != Status::kOk) continue;
+    if (!same_exposure) {
+      EyeMeasurement& e = m[left ? 0 : 1];
+      e.position_valid = errors_valid_;
+      e.fixation_error_px = left ? left_error_ : right_error_;
+      continue;
+    }
     const TargetImageMotion t =
         left ? target_image_velocity(a.left, b.left, c.left, p.px_s, dt, setup_.gaze.target_motion)
              : target_image_velocity(a.right, b.right, c.right, p.px_s, dt,
@@ -419,7 +435,11 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     if (!errors_valid_) return;
     left_error_ = ml.error_px;
     right_error_ = mr.error_px;
-    if (ml.score < setup_.tracker.template_refresh_score) {
+    // Not across an aperture change: a brighter (partly saturated) view scores low for a
+    // moment, and a template re-cut then would hold the saturated look.
+    const bool steady_exposure = std::fabs(frame.head.lens.aperture_f_number - previous_aperture_) <=
+                                 setup_.tracker.aperture_reached_tolerance;
+    if (ml.score < setup_.tracker.template_refresh_score && steady_exposure) {
       const cv::Point2f c(static_cast<float>((lg.cols - 1) / 2.0 + ml.error_px.x()),
                           static_cast<float>((lg.rows - 1) / 2.0 + ml.error_px.y()));
       cv::Mat t;
@@ -569,17 +589,35 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
   st.track_id = track_id_;
 
   // seed 001 §3.1: aperture hill climbing as a background process, whenever the lens has
-  // reached the last aperture target.
+  // reached the last aperture target. In the background it must not disturb the vision: every
+  // step changes the brightness of the whole image, which the flow reads as motion. So it
+  // climbs freely while Waiting, not during a (µ)saccade (the view sweeps: the variance says
+  // nothing about the light), and while the target is tracked only on every
+  // aperture_tracking_every_n_frames-th frame (the flow skips that one frame, measure_flow).
   if (counters_.frames == 1) aperture_target_ = frame.head.lens.aperture_f_number;
-  if (std::fabs(frame.head.lens.aperture_f_number - aperture_target_) <=
-      setup_.tracker.aperture_reached_tolerance) {
+  const GazeState now = machine_.state();
+  const int every = setup_.tracker.aperture_tracking_every_n_frames;
+  const bool climb = now == GazeState::kWaiting ||
+                     ((now == GazeState::kFixation || now == GazeState::kPursuit || now == GazeState::kVergence) &&
+                      every > 0 && counters_.frames % static_cast<uint64_t>(every) == 0);
+  if (climb && std::fabs(frame.head.lens.aperture_f_number - aperture_target_) <=
+                   setup_.tracker.aperture_reached_tolerance) {
     const double fr = setup_.tracker.aperture_roi_fraction;
     const int rw = std::max(1, static_cast<int>(frame.left.cols * fr));
     const int rh = std::max(1, static_cast<int>(frame.left.rows * fr));
     const Scalar var = grey_variance(
         frame.left, cv::Rect((frame.left.cols - rw) / 2, (frame.left.rows - rh) / 2, rw, rh));
-    if (var.ok()) aperture_target_ = aperture_.step(frame.head.lens.aperture_f_number, var.value);
+    if (var.ok()) {
+      aperture_target_ = aperture_.step(frame.head.lens.aperture_f_number, var.value);
+      if (now != GazeState::kWaiting) {
+        // While tracking, small steps only: the climber's first steps (a restart) change the
+        // light several-fold, saturating the target for the correlation.
+        const double a = frame.head.lens.aperture_f_number, m = setup_.tracker.aperture_tracking_max_step;
+        aperture_target_ = std::clamp(aperture_target_, a - m, a + m);
+      }
+    }
   }
+  previous_aperture_ = frame.head.lens.aperture_f_number;
   dynamics::LensCommand lens;
   lens.zoom_mm = setup_.tracker.zoom_mm;
   lens.focus_dioptre = focus_target_;

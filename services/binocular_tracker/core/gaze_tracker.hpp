@@ -115,6 +115,15 @@ struct GazeTrackerParams {
   /// image width and height. The seed says "the grey level image variance"; the whole image
   /// lets a bright background win over a saturated target, so chosen: 0.5. In (0, 1].
   double aperture_roi_fraction = 0.5;
+  /// While the target is tracked (Fixation, Pursuit, Vergence) the aperture climber takes a
+  /// step only on every n-th frame (0: never while tracking); it climbs every frame in
+  /// Waiting and never during a (µ)saccade. Chosen: 10, the vergence correction's cadence
+  /// (seed 001 §2.3): one flow measurement in ten is skipped. >= 0.
+  int aperture_tracking_every_n_frames = 10;
+  /// ... and by at most this much [f-number] per step (the climber's own first steps, 1.85,
+  /// change the light several-fold and saturate the target). Chosen: 0.3 (±15 % light at
+  /// f/4). > 0.
+  double aperture_tracking_max_step = 0.3;
   /// Side [px] of the foveal crops in the output. Chosen: 64 px, the flow's fovea. >= 8.
   int fovea_crop_px = 64;
 };
@@ -215,6 +224,7 @@ struct GazeTrackerCounters {
   uint64_t flow_failures = 0;  ///< per eye, frames where the flow had no estimate
   uint64_t template_refreshes = 0;
   uint64_t inconsistent_matches = 0;  ///< NCC matches rejected by the stereo consistency check
+  uint64_t exposure_changes = 0;      ///< flow measurements skipped across an aperture change
 };
 
 class GazeTracker {
@@ -275,6 +285,7 @@ class GazeTracker {
   double aperture_target_ = 0.0;
   double focus_target_ = 0.0;
   double last_range_m_ = 0.0;        ///< cyclopean range of the last 3D point (0: none)
+  double previous_aperture_ = 0.0;   ///< the lens aperture of the previous frame
 };
 
 }  // namespace argus::gaze

@@ -28,6 +28,8 @@ TEST(GazeConfig, ProtoDefaultsAreTheCoreDefaults) {
   EXPECT_EQ(t.template_refresh_score, t0.template_refresh_score);
   EXPECT_EQ(t.cue_max_age_s, t0.cue_max_age_s);
   EXPECT_EQ(t.fovea_crop_px, t0.fovea_crop_px);
+  EXPECT_EQ(t.aperture_tracking_every_n_frames, t0.aperture_tracking_every_n_frames);
+  EXPECT_EQ(t.aperture_tracking_max_step, t0.aperture_tracking_max_step);
   const GazeStateParams &st = s.gaze.state, &st0 = d.gaze.state;
   EXPECT_EQ(st.alpha_min_rad, st0.alpha_min_rad);
   EXPECT_EQ(st.fixation_tolerance_px, st0.fixation_tolerance_px);
