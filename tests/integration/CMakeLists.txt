@@ -36,3 +36,7 @@ argus_add_gtest(NAME surveillance_integration_test SOURCES surveillance_test.cpp
 add_dependencies(surveillance_integration_test argus argus-camera argus-surveillance argus-record argus-play)
 target_compile_definitions(surveillance_integration_test PRIVATE
   OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
+
+argus_add_gtest(NAME gaze_integration_test SOURCES gaze_test.cpp
+  LIBS argus_test_support argus_dds argus_msgs argus_config argus_world LABELS integration)
+add_dependencies(gaze_integration_test argus argus-dynamics argus-camera argus-surveillance argus-gaze argus-record)
