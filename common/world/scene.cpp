@@ -364,6 +364,19 @@ void build_plaza(const config::WorldConfig& cfg, Builder& b) {
     m.path.phase_s = sp.phase_s();
     b.scene().movers.push_back(std::move(m));
   }
+
+  // Pillars last: a box draws from the seeded generator, and whatever comes before them must
+  // stay as it is in a plaza without pillars.
+  for (int k = 0; k < p.pillar_size(); ++k) {
+    const auto& q = p.pillar(k);
+    const std::string where = "plaza.pillar[" + std::to_string(k) + "]";
+    check(std::isfinite(q.x_m()) && std::isfinite(q.y_m()), where + ": position not finite");
+    check(std::fabs(q.x_m()) + 0.5 * q.side_m() < hx && std::fabs(q.y_m()) + 0.5 * q.side_m() < hy,
+          where + ": outside the plaza");
+    const double r = 0.5 * q.side_m();
+    b.box({q.x_m() - r, q.y_m() - r, 0}, {q.x_m() + r, q.y_m() + r, q.height_m()}, Material::kConcrete,
+          Kind::kObstacle);
+  }
 }
 
 void build_obstacle_course(const config::WorldConfig& cfg, Builder& b) {

@@ -7,14 +7,15 @@
 //     under 3 % at 3-8 m; the same scenario twice gives byte-identical head commands;
 //   - a walker who leaves the field of view brings the head back to Waiting;
 //   - a change of scene brightness is followed by the aperture control, tracking goes on.
+//   - a pillar that hides the walker for a moment: the pursuit goes on afterwards;
 // Also the scenario's configs agree with each other (ground pairs = the wide camera's model).
-// The pillar occlusion case is the closed-loop test's (offline/test): the world config has
-// no pillars.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "argus/msg/gazePubSubTypes.h"
 #include "camera_source.pb.h"
@@ -136,6 +137,38 @@ plaza {
   EXPECT_GT(lost_at, pursued_until) << r.report;
   EXPECT_EQ(all.back().state(), msg::GAZE_WAITING);
   EXPECT_NE(r.report.find("-> waiting  (target lost"), std::string::npos) << r.report;
+}
+
+// A 0.12 m pillar 3.7 m in front of the head crosses the line of sight to the walker at about
+// 5.7 s (as in the closed-loop test, offline/test): the correlation loses them for a moment,
+// the filters carry the pursuit through, and the walker is pursued again afterwards.
+TEST(SurveillanceScenario, AWalkerHiddenForAMomentByAPillarIsStillPursuedAfterwards) {
+  std::ifstream in(kDir + "/world.pbtxt");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Into the plaza block, which the file closes last.
+  ASSERT_NE(text.rfind('}'), std::string::npos);
+  text = text.substr(0, text.rfind('}')) + "  pillar { x_m: -0.3 y_m: -8.3 }\n}\n";
+  const std::string world = write_temp_file("pillar_world.pbtxt", text);
+  const GazeRun r = run_scenario(world_args(world), world);
+  ASSERT_EQ(r.exit, 0) << r.output;
+  EXPECT_EQ(r.report.rfind("result: fixated\n", 0), 0u) << r.report;
+  EXPECT_EQ(report_value(r.report, "off_target_frames"), 0) << r.report;
+  int hidden = 0, seen_after = 0;
+  double first_hidden = -1;
+  bool lost = false;
+  for (const auto& s : statuses(r.recording)) {
+    const double t = static_cast<double>(s.header().stamp_ns()) * 1e-9;
+    const bool pursuing = s.state() == msg::GAZE_PURSUIT || s.state() == msg::GAZE_VERGENCE;
+    if (pursuing && !s.target_visible()) {
+      ++hidden;
+      if (first_hidden < 0) first_hidden = t;
+    }
+    if (first_hidden >= 0 && pursuing && s.target_visible() && t > first_hidden + 0.5) ++seen_after;
+    if (t > 2.5 && s.transitioned() && s.state() == msg::GAZE_WAITING) lost = true;
+  }
+  EXPECT_GT(hidden, 3) << "the pillar never hid the walker\n" << r.report;
+  EXPECT_GT(seen_after, 40) << r.report;
+  EXPECT_FALSE(lost) << r.report;
 }
 
 // At 5 s the plaza darkens to 35 % of its light: the aperture opens (a smaller f-number) while

@@ -137,6 +137,36 @@ TEST(PlazaScene, PeopleHaveUniqueIdsAndStayInsideTheMargin) {
   EXPECT_EQ(ids, (std::set<uint32_t>{1, 2, 3, 4, 5, 6}));
 }
 
+TEST(PlazaScene, PillarsStandWhereConfiguredAndChangeNothingElse) {
+  config::WorldConfig cfg = scene_config(config::WorldConfig::PLAZA);
+  const World plain{cfg};
+  auto* pillar = cfg.mutable_plaza()->add_pillar();
+  pillar->set_x_m(-0.3);
+  pillar->set_y_m(-8.3);
+  const World with{cfg};
+  // A ray along x at 1 m height meets the pillar's face at x = -0.36.
+  RayHit hit;
+  ASSERT_EQ(with.ray_cast({-3, -8.3, 1}, {1, 0, 0}, 10, 0.0, hit), Status::kOk);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_EQ(hit.kind, Kind::kObstacle);
+  EXPECT_NEAR(hit.point_m.x(), -0.36, 1e-9);
+  EXPECT_FALSE(with.occupied({-0.3, -8.3, 2.6}, 0.0));  // 2.5 m tall
+  // Everything else is the plain plaza's: the same boxes first, the same people.
+  ASSERT_EQ(with.scene().boxes.size(), plain.scene().boxes.size() + 1);
+  for (size_t i = 0; i < plain.scene().boxes.size(); ++i) {
+    EXPECT_EQ(with.scene().boxes[i].min_m, plain.scene().boxes[i].min_m) << i;
+    EXPECT_EQ(with.scene().boxes[i].texture_offset_m, plain.scene().boxes[i].texture_offset_m) << i;
+  }
+  std::vector<MoverState> a, b;
+  ASSERT_EQ(plain.people_at(12.5, a), Status::kOk);
+  ASSERT_EQ(with.people_at(12.5, b), Status::kOk);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].position_m, b[i].position_m);
+  // Outside the plaza: refused.
+  pillar->set_x_m(30);
+  EXPECT_THROW(World{cfg}, Error);
+}
+
 TEST(PlazaScene, PathsAreDeterministicAndContinuous) {
   const World a{scene_config(config::WorldConfig::PLAZA, 7)};
   const World b{scene_config(config::WorldConfig::PLAZA, 7)};
