@@ -27,4 +27,23 @@ Eigen::Isometry3d from_msg(const msg::Pose& pose) {
   return T;
 }
 
+msg::Vector3 to_msg(const Eigen::Vector3d& v) {
+  msg::Vector3 m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
+}
+
+Eigen::Vector3d from_msg(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+msg::Point2 to_msg(const Eigen::Vector2d& v) {
+  msg::Point2 p;
+  p.x(v.x());
+  p.y(v.y());
+  return p;
+}
+
+Eigen::Vector2d from_msg(const msg::Point2& p) { return {p.x(), p.y()}; }
+
 }  // namespace argus::convert

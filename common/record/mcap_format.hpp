@@ -3,6 +3,7 @@
 // little-endian primitives records are made of. Shared by the writer, the reader and recover.
 
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <span>
 #include <string>
@@ -41,7 +42,14 @@ class Buffer {
   void u16(uint16_t v) { put(v); }
   void u32(uint32_t v) { put(v); }
   void u64(uint64_t v) { put(v); }
-  void raw(std::span<const uint8_t> b) { bytes_.insert(bytes_.end(), b.begin(), b.end()); }
+  void raw(std::span<const uint8_t> b) {
+    // resize + memcpy, not insert: GCC 12 at -O3 takes vector::insert of the 8 magic bytes
+    // for an overflow (-Wstringop-overflow, a false positive) and a Release build fails.
+    if (b.empty()) return;
+    const size_t at = bytes_.size();
+    bytes_.resize(at + b.size());
+    std::memcpy(bytes_.data() + at, b.data(), b.size());
+  }
   /// uint32 length + UTF-8 bytes
   void str(std::string_view s);
   /// uint32 length + bytes

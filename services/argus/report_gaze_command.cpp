@@ -88,10 +88,10 @@ gr::GazeLog read_gaze(const GazeOptions& o, uint64_t& statuses, uint64_t& undeco
     f.track_id = st.track_id();
     f.frame_ok = st.frame_ok();
     f.target_visible = st.target_visible();
-    f.left_error_px = {st.left_error_px().x(), st.left_error_px().y()};
-    f.right_error_px = {st.right_error_px().x(), st.right_error_px().y()};
+    f.left_error_px = convert::from_msg(st.left_error_px());
+    f.right_error_px = convert::from_msg(st.right_error_px());
     f.position_valid = st.position_valid();
-    f.target_world_m = {st.target_world_m().x(), st.target_world_m().y(), st.target_world_m().z()};
+    f.target_world_m = convert::from_msg(st.target_world_m());
     f.depth_m = st.depth_m();
     f.ttc_valid = st.ttc_valid();
     f.time_to_contact_s = st.time_to_contact_s();

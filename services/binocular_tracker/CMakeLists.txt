@@ -49,7 +49,7 @@ argus_warnings(gaze_config)
 
 add_library(gaze_wire STATIC wire.cpp)
 target_include_directories(gaze_wire PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(gaze_wire PUBLIC gaze_core argus_msgs)
+target_link_libraries(gaze_wire PUBLIC gaze_core argus_convert argus_msgs)
 argus_warnings(gaze_wire)
 
 # `argus report gaze`: summary and picture of a recorded run, truth from the world. No DDS.

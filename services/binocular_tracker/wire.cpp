@@ -4,24 +4,14 @@
 #include <limits>
 #include <string>
 
+#include "common/convert/geometry.hpp"
+
 namespace argus::gaze {
 
 namespace {
 
-msg::Point2 point(const Eigen::Vector2d& v) {
-  msg::Point2 p;
-  p.x(v.x());
-  p.y(v.y());
-  return p;
-}
-
-msg::Vector3 vector3(const Eigen::Vector3d& v) {
-  msg::Vector3 p;
-  p.x(v.x());
-  p.y(v.y());
-  p.z(v.z());
-  return p;
-}
+msg::Point2 point(const Eigen::Vector2d& v) { return convert::to_msg(v); }
+msg::Vector3 vector3(const Eigen::Vector3d& v) { return convert::to_msg(v); }
 
 }  // namespace
 

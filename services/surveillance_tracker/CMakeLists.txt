@@ -41,7 +41,7 @@ argus_warnings(surveillance_report)
 # Core results <-> idl/surveillance.idl messages (the node writes them, the report reads them).
 add_library(surveillance_wire STATIC wire.cpp)
 target_include_directories(surveillance_wire PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(surveillance_wire PUBLIC surveillance_core argus_msgs)
+target_link_libraries(surveillance_wire PUBLIC surveillance_core argus_convert argus_msgs)
 argus_warnings(surveillance_wire)
 
 # The DDS node and argus-surveillance.

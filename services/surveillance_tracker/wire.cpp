@@ -1,14 +1,11 @@
 #include "services/surveillance_tracker/wire.hpp"
 
+#include "common/convert/geometry.hpp"
+
 namespace argus::surveillance {
 namespace {
 
-msg::Point2 point(const Eigen::Vector2d& v) {
-  msg::Point2 p;
-  p.x(v.x());
-  p.y(v.y());
-  return p;
-}
+msg::Point2 point(const Eigen::Vector2d& v) { return convert::to_msg(v); }
 
 msg::TrackState to_msg(TrackState s) {
   switch (s) {
@@ -19,7 +16,7 @@ msg::TrackState to_msg(TrackState s) {
   return msg::TRACK_LOST;
 }
 
-Eigen::Vector2d vec(const msg::Point2& p) { return {p.x(), p.y()}; }
+Eigen::Vector2d vec(const msg::Point2& p) { return convert::from_msg(p); }
 
 TrackState from_msg(msg::TrackState s) {
   switch (s) {
