@@ -43,3 +43,9 @@ target_link_libraries(mission_bench PRIVATE nav_closed_loop argus_test_support C
 argus_warnings(mission_bench)
 set_target_properties(mission_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(mission_bench argus argus-dynamics argus-camera argus-nav argus-record)
+
+add_executable(gaze_bench gaze_bench.cpp)
+target_link_libraries(gaze_bench PRIVATE gaze_closed_loop argus_config argus_test_support CLI11::CLI11)
+argus_warnings(gaze_bench)
+set_target_properties(gaze_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(gaze_bench argus argus-record argus-gaze argus-surveillance argus-camera argus-dynamics)
