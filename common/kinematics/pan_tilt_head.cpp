@@ -33,6 +33,18 @@ Eigen::Isometry3d eye_camera(const Eigen::Isometry3d& T_world_neck, const PanTil
 
 }  // namespace
 
+PanTiltHeadGeometry pan_tilt_head_at(const Eigen::Vector3d& base_m, double yaw_rad, double baseline_m,
+                                     double tilt_height_m, double eye_forward_m) {
+  PanTiltHeadGeometry g;
+  g.T_world_base = Eigen::Isometry3d::Identity();
+  g.T_world_base.translate(base_m);
+  g.T_world_base.rotate(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  g.baseline_m = baseline_m;
+  g.tilt_height_m = tilt_height_m;
+  g.eye_forward_m = eye_forward_m;
+  return g;
+}
+
 EyePoses eye_poses(const PanTiltHeadGeometry& g, const HeadAngles& q) {
   EyePoses e;
   e.T_world_neck = g.T_world_base * neck_in_base(g, q);

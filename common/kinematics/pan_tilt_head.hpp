@@ -26,6 +26,12 @@ struct PanTiltHeadGeometry {
   double eye_forward_m = 0.0;   ///< vergence axes ahead of the tilt axis
 };
 
+/// A head standing at `base_m` in the world, turned by `yaw_rad` about the world z (its x
+/// forward): the one construction argus-dynamics (the plant) and argus-gaze (the tracker) use,
+/// so that the same config numbers give the same head in both.
+[[nodiscard]] PanTiltHeadGeometry pan_tilt_head_at(const Eigen::Vector3d& base_m, double yaw_rad, double baseline_m,
+                                                   double tilt_height_m, double eye_forward_m);
+
 struct HeadAngles {
   double pan_rad = 0.0;
   double tilt_rad = 0.0;

@@ -35,7 +35,6 @@ struct GazeOptions {
   std::string command_topic = topics::kHeadCommand;
   std::string event_topic = topics::kSurveillanceZoneEvent;
   std::string left_info_topic = "head/left/camera_info";
-  std::string right_info_topic = "head/right/camera_info";
 };
 
 gr::GazeLog read_gaze(const GazeOptions& o, uint64_t& statuses, uint64_t& undecodable) {

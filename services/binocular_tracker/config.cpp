@@ -31,15 +31,9 @@ PolynomialFit lens_fit(const config::BinocularTrackerConfig& cfg) {
 }  // namespace
 
 kinematics::PanTiltHeadGeometry head_geometry_of(const config::BinocularTrackerConfig& cfg) {
-  kinematics::PanTiltHeadGeometry g;
   const auto& h = cfg.head();
-  g.T_world_base = Eigen::Isometry3d::Identity();
-  g.T_world_base.translate(Eigen::Vector3d(h.x_m(), h.y_m(), h.z_m()));
-  g.T_world_base.rotate(Eigen::AngleAxisd(geometry::deg_to_rad(h.yaw_deg()), Eigen::Vector3d::UnitZ()));
-  g.baseline_m = dynamics::triclops_head_params().baseline_m;
-  g.tilt_height_m = h.tilt_height_m();
-  g.eye_forward_m = h.eye_forward_m();
-  return g;
+  return kinematics::pan_tilt_head_at({h.x_m(), h.y_m(), h.z_m()}, geometry::deg_to_rad(h.yaw_deg()),
+                                      dynamics::triclops_head_params().baseline_m, h.tilt_height_m(), h.eye_forward_m());
 }
 
 GazeTrackerSetup setup_of(const config::BinocularTrackerConfig& cfg) {

@@ -111,40 +111,40 @@ GazeNode::GazeNode(const config::BinocularTrackerConfig& cfg, uint32_t domain, a
   status_.set_state(msg::SERVICE_READY, "waiting for stereo frames");
 }
 
+GazeNode::Parts& GazeNode::parts_of(int64_t stamp) {
+  auto [it, fresh] = pending_.try_emplace(stamp);
+  if (fresh) it->second.first_seen = std::chrono::steady_clock::now();
+  return it->second;
+}
+
 bool GazeNode::drain() {
   bool any = false;
-  const auto now = std::chrono::steady_clock::now();
-  auto parts = [&](int64_t stamp) -> Parts& {
-    auto [it, fresh] = pending_.try_emplace(stamp);
-    if (fresh) it->second.first_seen = now;
-    return it->second;
-  };
   // A stamp at or before the last handled one is late (or repeated): it can no longer be used.
   auto late = [&](int64_t stamp) { return stamp <= last_stamp_; };
   msg::Image image;
   while (left_reader_.take(image)) {
     status_.add_in();
     any = true;
-    if (!late(image.header().stamp_ns())) parts(image.header().stamp_ns()).left = image;
+    if (!late(image.header().stamp_ns())) parts_of(image.header().stamp_ns()).left = image;
   }
   while (right_reader_.take(image)) {
     status_.add_in();
     any = true;
-    if (!late(image.header().stamp_ns())) parts(image.header().stamp_ns()).right = image;
+    if (!late(image.header().stamp_ns())) parts_of(image.header().stamp_ns()).right = image;
   }
   msg::CameraInfo info;
   while (left_info_reader_.take(info)) {
     any = true;
-    if (!late(info.header().stamp_ns())) parts(info.header().stamp_ns()).left_info = info;
+    if (!late(info.header().stamp_ns())) parts_of(info.header().stamp_ns()).left_info = info;
   }
   while (right_info_reader_.take(info)) {
     any = true;
-    if (!late(info.header().stamp_ns())) parts(info.header().stamp_ns()).right_info = info;
+    if (!late(info.header().stamp_ns())) parts_of(info.header().stamp_ns()).right_info = info;
   }
   msg::HeadState head;
   while (head_reader_.take(head)) {
     any = true;
-    if (!late(head.header().stamp_ns())) parts(head.header().stamp_ns()).head = head;
+    if (!late(head.header().stamp_ns())) parts_of(head.header().stamp_ns()).head = head;
   }
   if (tracks_reader_) {
     msg::TrackList list;
@@ -408,12 +408,9 @@ GazeSummary GazeNode::run() {
     if (!got && !progressed) {
       // Wait for the next part (the head state comes first: the camera renders from it).
       msg::HeadState head;
-      if (head_reader_.take(head, nullptr, std::chrono::milliseconds(draining ? 0 : 5))) {
-        if (head.header().stamp_ns() > last_stamp_) {
-          auto [p, fresh] = pending_.try_emplace(head.header().stamp_ns());
-          if (fresh) p->second.first_seen = std::chrono::steady_clock::now();
-          p->second.head = head;
-        }
+      if (head_reader_.take(head, nullptr, std::chrono::milliseconds(draining ? 0 : 5)) &&
+          head.header().stamp_ns() > last_stamp_) {
+        parts_of(head.header().stamp_ns()).head = head;
       }
     }
   }

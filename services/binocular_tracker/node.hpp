@@ -79,6 +79,8 @@ class GazeNode {
     [[nodiscard]] bool complete() const { return left && right && left_info && right_info && head; }
   };
 
+  /// The join entry of `stamp`, made (and its first-seen time taken) when new.
+  Parts& parts_of(int64_t stamp);
   /// Moves every sample that has arrived into the join tables; true if any did.
   bool drain();
   /// The TrackList of `stamp` and all the ZoneEvents it announces are in (or no cues configured).

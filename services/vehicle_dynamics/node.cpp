@@ -71,15 +71,9 @@ SimulatorParams simulator_params(const config::VehicleDynamicsConfig& cfg) {
 }
 
 kinematics::PanTiltHeadGeometry head_geometry(const config::VehicleDynamicsConfig& cfg) {
-  kinematics::PanTiltHeadGeometry g;
   const auto& h = cfg.head();
-  g.T_world_base = Eigen::Isometry3d::Identity();
-  g.T_world_base.translate(Eigen::Vector3d(h.x_m(), h.y_m(), h.z_m()));
-  g.T_world_base.rotate(Eigen::AngleAxisd(geometry::deg_to_rad(h.yaw_deg()), Eigen::Vector3d::UnitZ()));
-  g.baseline_m = triclops_head_params().baseline_m;
-  g.tilt_height_m = h.tilt_height_m();
-  g.eye_forward_m = h.eye_forward_m();
-  return g;
+  return kinematics::pan_tilt_head_at({h.x_m(), h.y_m(), h.z_m()}, geometry::deg_to_rad(h.yaw_deg()),
+                                      triclops_head_params().baseline_m, h.tilt_height_m(), h.eye_forward_m());
 }
 
 bool from_msg(const msg::HeadCommand& in, const HeadState& current, HeadCommand& out) {
