@@ -25,6 +25,20 @@ if(ARGUS_SANITIZE)
   add_link_options(-fsanitize=${ARGUS_SANITIZE})
 endif()
 
+# libFuzzer harnesses (tests/fuzz, deploy/fuzz.sh): clang only. All code is instrumented for
+# coverage (fuzzer-no-link); only the harness executables link libFuzzer's main. Combine with
+# ARGUS_SANITIZE=address,undefined; any UB then stops the run like a crash.
+option(ARGUS_FUZZ "Build the libFuzzer harnesses under tests/fuzz (clang only)" OFF)
+if(ARGUS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ARGUS_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(ARGUS_SANITIZE)
+    add_compile_options(-fno-sanitize-recover=all)
+  endif()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(ArgusWarnings)
 include(ArgusIdl)

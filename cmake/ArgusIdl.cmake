@@ -34,4 +34,10 @@ function(argus_idl_library)
   target_include_directories(${ARG_NAME} SYSTEM PUBLIC ${ARGUS_GEN_DIR})
   target_link_libraries(${ARG_NAME} PUBLIC fastrtps fastcdr)
   set_target_properties(${ARG_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # The generated *TypeObject.h says `using namespace eprosima::fastrtps::types` before the
+    # .cxx includes <fastcdr/Cdr.h>; the operator== templates of TypesBase.h then make Cdr.h's
+    # `uint8_t == Endianness` ambiguous for clang in C++20. Cdr.h first avoids it (ARGUS_FUZZ).
+    target_compile_options(${ARG_NAME} PRIVATE -include fastcdr/Cdr.h)
+  endif()
 endfunction()

@@ -4,4 +4,9 @@ function(argus_warnings target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wnon-virtual-dtor
     -Woverloaded-virtual -Wformat=2 -Werror)
+  if(ARGUS_FUZZ)
+    # The fuzz build is clang, the project's compiler is gcc: clang's -Wconversion also means
+    # -Wsign-conversion, which gcc (C++) leaves out. Keep the gcc meaning.
+    target_compile_options(${target} PRIVATE -Wno-sign-conversion)
+  endif()
 endfunction()

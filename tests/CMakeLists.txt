@@ -3,6 +3,7 @@
 add_subdirectory(support)
 add_subdirectory(stand_in)
 add_subdirectory(integration)
+add_subdirectory(fuzz)
 if(ARGUS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -8,6 +8,7 @@
 
 #include "common/core/checksum.hpp"
 #include "common/core/error.hpp"
+#include "common/core/utf8.hpp"
 
 namespace argus::idl {
 namespace {
@@ -97,7 +98,7 @@ json decode_member(const Member& m, CdrReader& r, const JsonOptions& o) {
 json decode(const Type& t, CdrReader& r, const JsonOptions& o) {
   switch (t.kind) {
     case Kind::kBool: return r.read<uint8_t>() != 0;
-    case Kind::kChar: return std::string(1, static_cast<char>(r.read<uint8_t>()));
+    case Kind::kChar: return valid_utf8(std::string(1, static_cast<char>(r.read<uint8_t>())));
     case Kind::kOctet:
     case Kind::kUInt8: return r.read<uint8_t>();
     case Kind::kInt8: return r.read<int8_t>();
@@ -113,7 +114,8 @@ json decode(const Type& t, CdrReader& r, const JsonOptions& o) {
       const auto len = r.read<uint32_t>();  // includes the terminating NUL
       if (len == 0) return std::string();
       const auto b = r.bytes(len);
-      return std::string(reinterpret_cast<const char*>(b.data()), len - 1);
+      // A sample's string is bytes: JSON needs valid UTF-8 (dump() throws otherwise).
+      return valid_utf8(std::string_view(reinterpret_cast<const char*>(b.data()), len - 1));
     }
     case Kind::kSequence: {
       const auto n = r.read<uint32_t>();

@@ -8,6 +8,7 @@
 #include "common/core/install_paths.hpp"
 #include "common/core/log.hpp"
 #include "common/core/time.hpp"
+#include "common/core/utf8.hpp"
 #include "common/dds/discovery.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/raw_type.hpp"
@@ -63,14 +64,20 @@ int list_topics(const ListOptions& o, app::ShutdownSignal& shutdown, std::ostrea
   if (shutdown.wait_for(ms(o.wait_s))) return 0;
   auto topics = obs.monitor.topics();
   if (o.json) {
+    // Names come from other participants' discovery data: bytes, not necessarily UTF-8.
+    const auto names = [](const std::set<std::string>& in) {
+      std::vector<std::string> valid;
+      for (const auto& n : in) valid.push_back(valid_utf8(n));
+      return valid;
+    };
     nlohmann::ordered_json arr = nlohmann::ordered_json::array();
     for (const auto& t : topics) {
-      arr.push_back({{"topic", t.name},
-                     {"type", t.type_name},
+      arr.push_back({{"topic", valid_utf8(t.name)},
+                     {"type", valid_utf8(t.type_name)},
                      {"writers", t.writers},
                      {"readers", t.readers},
-                     {"publishers", t.writer_participants},
-                     {"subscribers", t.reader_participants}});
+                     {"publishers", names(t.writer_participants)},
+                     {"subscribers", names(t.reader_participants)}});
     }
     out << arr.dump(2) << "\n";
     return 0;

@@ -1,8 +1,11 @@
 #include "common/record/bag_info.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <iomanip>
 #include <sstream>
+
+#include "common/core/utf8.hpp"
 
 namespace argus::record {
 
@@ -44,7 +47,13 @@ BagInfo bag_info(const std::string& path) {
   const auto meta = info.scan.metadata.find("argus.recorder");
   for (auto& [id, t] : by_channel) {
     if (meta != info.scan.metadata.end()) {
-      if (auto l = meta->second.find("lost." + t.topic); l != meta->second.end()) t.lost = std::stoll(l->second);
+      if (auto l = meta->second.find("lost." + t.topic); l != meta->second.end()) {
+        // Damaged or foreign metadata is not a number: then the count stays unknown (-1).
+        int64_t lost = -1;
+        const char* end = l->second.data() + l->second.size();
+        const auto [p, ec] = std::from_chars(l->second.data(), end, lost);
+        if (ec == std::errc() && p == end && lost >= 0) t.lost = lost;
+      }
     }
     if (t.messages > 0) {
       if (info.first_log_ns == 0 || t.first_log_ns < info.first_log_ns) info.first_log_ns = t.first_log_ns;
@@ -101,11 +110,12 @@ std::string format_bag_info(const BagInfo& info) {
 
 nlohmann::ordered_json bag_info_json(const BagInfo& info) {
   nlohmann::ordered_json j;
-  j["file"] = info.path;
+  // Names and problems come from the file's bytes: JSON needs them as valid UTF-8.
+  j["file"] = valid_utf8(info.path);
   j["size_bytes"] = info.scan.file_size;
   j["complete"] = info.scan.complete;
   j["summary_crc_ok"] = info.scan.summary_crc_ok;
-  j["library"] = info.scan.library;
+  j["library"] = valid_utf8(info.scan.library);
   j["duration_s"] = info.duration_s();
   j["start_log_ns"] = info.first_log_ns;
   j["end_log_ns"] = info.last_log_ns;
@@ -114,10 +124,11 @@ nlohmann::ordered_json bag_info_json(const BagInfo& info) {
   j["damaged_chunks"] = info.scan.bad_chunks;
   j["topics"] = nlohmann::ordered_json::array();
   for (const auto& t : info.topics) {
-    j["topics"].push_back({{"topic", t.topic}, {"type", t.type}, {"messages", t.messages},
+    j["topics"].push_back({{"topic", valid_utf8(t.topic)}, {"type", valid_utf8(t.type)}, {"messages", t.messages},
                            {"bytes", t.bytes}, {"rate_hz", t.rate_hz()}, {"lost", t.lost}});
   }
-  j["problems"] = info.scan.problems;
+  j["problems"] = nlohmann::ordered_json::array();
+  for (const auto& p : info.scan.problems) j["problems"].push_back(valid_utf8(p));
   return j;
 }
 

@@ -57,8 +57,28 @@ class MappedFile {
   size_t size_ = 0;
 };
 
+// Refuses, before allocating, a claimed size the compressed bytes cannot give: a damaged
+// chunk header must not make the reader allocate gigabytes (found by tests/fuzz).
+void check_plausible(const std::string& compression, std::span<const uint8_t> in, uint64_t size) {
+  if (compression == "zstd") {
+    const unsigned long long declared = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (declared == ZSTD_CONTENTSIZE_ERROR) throw runtime_error("zstd: not a zstd frame");
+    if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != size) throw runtime_error("zstd: size mismatch");
+    // Without a declared size: at most one 128 KiB block per 4 bytes (an RLE block).
+    if (declared == ZSTD_CONTENTSIZE_UNKNOWN && size / (uint64_t{128} << 10) > in.size() / 4) {
+      throw runtime_error("zstd: size mismatch");
+    }
+  } else if (compression == "lz4") {
+    // LZ4 expands at most about 255:1.
+    if (size / 256 > in.size()) throw runtime_error("lz4: size mismatch");
+  } else if (compression.empty()) {
+    if (in.size() != size) throw runtime_error("uncompressed chunk size mismatch");
+  }
+}
+
 std::vector<uint8_t> decompress(const std::string& compression, std::span<const uint8_t> in,
                                 uint64_t size) {
+  check_plausible(compression, in, size);
   std::vector<uint8_t> out(static_cast<size_t>(size));
   if (compression == "zstd") {
     const size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
@@ -78,7 +98,7 @@ std::vector<uint8_t> decompress(const std::string& compression, std::span<const 
     }
   } else if (compression.empty()) {
     if (in.size() != size) throw runtime_error("uncompressed chunk size mismatch");
-    std::memcpy(out.data(), in.data(), in.size());
+    if (!in.empty()) std::memcpy(out.data(), in.data(), in.size());  // memcpy(nullptr, ..., 0) is UB
   } else {
     throw runtime_error("unsupported chunk compression '" + compression + "'");
   }

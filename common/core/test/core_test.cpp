@@ -7,6 +7,7 @@
 #include "common/core/geometry.hpp"
 #include "common/core/log.hpp"
 #include "common/core/time.hpp"
+#include "common/core/utf8.hpp"
 
 namespace argus {
 namespace {
@@ -85,6 +86,19 @@ TEST(Geometry, QuaternionFromRpyFollowsZyxConvention) {
        Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
   EXPECT_TRUE(geometry::quaternion_from_rpy(r, p, y).toRotationMatrix().isApprox(expected, 1e-12));
+}
+
+TEST(Utf8, KeepsValidTextAndReplacesBadBytes) {
+  EXPECT_EQ(valid_utf8(""), "");
+  EXPECT_EQ(valid_utf8("camera/image"), "camera/image");
+  EXPECT_EQ(valid_utf8("\xC3\xA9t\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"), "\xC3\xA9t\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80");
+  const std::string bad = "\xEF\xBF\xBD";
+  EXPECT_EQ(valid_utf8("a\x99z"), "a" + bad + "z");             // stray continuation byte
+  EXPECT_EQ(valid_utf8("\xC3"), bad);                          // torn sequence at the end
+  EXPECT_EQ(valid_utf8("\xC0\xAF"), bad + bad);                 // overlong '/'
+  EXPECT_EQ(valid_utf8("\xED\xA0\x80"), bad + bad + bad);        // surrogate U+D800
+  EXPECT_EQ(valid_utf8("\xF4\x90\x80\x80"), bad + bad + bad + bad);  // above U+10FFFF
+  EXPECT_EQ(valid_utf8(std::string("a\0b", 3)), std::string("a\0b", 3));
 }
 
 }  // namespace
