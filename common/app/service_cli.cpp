@@ -24,6 +24,8 @@ ServiceCli::ServiceCli(std::string binary, std::string summary)
   app_.footer(
       "Exit codes: 0 done, 1 runtime failure, 2 bad usage or config.\n"
       "Environment: ARGUS_DOMAIN (DDS domain), ARGUS_DDS_PROFILES (XML profile file),\n"
+      "ARGUS_SECURITY_KEYSTORE (DDS Security keystore, deploy/security/make_keystore.sh),\n"
+      "ARGUS_SECURITY_IDENTITY (identity in it; default the service name),\n"
       "ARGUS_LOG_LEVEL (debug|info|warn|error).");
 }
 
@@ -81,6 +83,7 @@ dds::ParticipantOptions participant_options(const config::DdsConfig& dds, uint32
   o.domain_id = domain_id;
   o.profiles_file = dds.profiles_file();
   o.participant_profile = dds.participant_profile();
+  o.security_keystore = dds.security_keystore();
   o.name = name;
   o.listener = listener;
   return o;

@@ -1,6 +1,7 @@
 #include "common/dds/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include "common/core/log.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/reader.hpp"
+#include "common/dds/security.hpp"
 #include "common/dds/writer.hpp"
 
 namespace argus::dds {
@@ -46,6 +48,24 @@ void load_profiles_once(const std::string& file) {
   g_loaded_profiles = file;
 }
 
+// ARGUS_DDS_LOG=warning|info: Fast DDS' own log at that verbosity (default: its errors only).
+// For looking into discovery and security handshakes.
+void set_fastdds_log_verbosity() {
+  const char* env = std::getenv("ARGUS_DDS_LOG");
+  if (env == nullptr || *env == '\0') return;
+  const std::string v = env;
+  using fdds::Log;
+  if (v == "warning") {
+    Log::SetVerbosity(Log::Warning);
+  } else if (v == "info") {
+    Log::SetVerbosity(Log::Info);
+  } else if (v == "error") {
+    Log::SetVerbosity(Log::Error);
+  } else {
+    throw usage_error("ARGUS_DDS_LOG='" + v + "': expected error, warning or info");
+  }
+}
+
 }  // namespace
 
 uint32_t resolve_domain(std::optional<uint32_t> flag, uint32_t config_value) {
@@ -77,6 +97,7 @@ std::string resolve_profiles_file(const std::string& configured) {
 
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
   const std::string profiles = resolve_profiles_file(options.profiles_file);
+  set_fastdds_log_verbosity();
   argus_profile_ = profiles != kFastDdsDefaultProfile;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
@@ -91,9 +112,22 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     qos = factory->get_default_participant_qos();
   }
   qos.name(options.name);
+  std::optional<SecurityFiles> security;
+  if (const auto keystore = resolve_keystore(options.security_keystore)) {
+    security = locate_security_files(*keystore, resolve_identity(options.security_identity, options.name));
+    verify_security_files(*security);  // a clear error here instead of a participant that never matches
+    apply_security(*security, qos);
+    security_identity_ = security->identity;
+  }
   participant_ = factory->create_participant(options.domain_id, qos, options.listener,
                                              fdds::StatusMask::none());
   if (participant_ == nullptr) {
+    if (security) {
+      throw runtime_error("cannot create a secure DDS participant on domain " +
+                          std::to_string(options.domain_id) + " as identity '" + security->identity +
+                          "' of keystore " + security->keystore +
+                          ": the Fast DDS security plugins refused it (their log line above says why)");
+    }
     throw runtime_error("cannot create a DDS participant on domain " +
                         std::to_string(options.domain_id));
   }
@@ -104,7 +138,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     throw runtime_error("cannot create the DDS publisher/subscriber");
   }
   ARGUS_DEBUG("DDS participant '" << options.name << "' on domain " << options.domain_id
-                                  << (argus_profile_ ? " with " + profiles : " (Fast DDS defaults)"));
+                                  << (argus_profile_ ? " with " + profiles : " (Fast DDS defaults)")
+                                  << (security ? ", DDS Security as '" + security->identity + "'" : ""));
 }
 
 Participant::~Participant() {

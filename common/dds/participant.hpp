@@ -36,6 +36,11 @@ struct ParticipantOptions {
   /// Discovery callbacks (e.g. a DiscoveryMonitor), installed at creation with
   /// StatusMask::none() so that readers keep their data callbacks. Must outlive the participant.
   fdds::DomainParticipantListener* listener = nullptr;
+  /// DDS Security keystore (common/dds/security.hpp); empty = ARGUS_SECURITY_KEYSTORE, and
+  /// security is off when neither names one.
+  std::string security_keystore;
+  /// Identity in the keystore; empty = ARGUS_SECURITY_IDENTITY, else `name`.
+  std::string security_identity;
 };
 
 /// Domain id by precedence: the flag, then ARGUS_DOMAIN, then the config value. Throws a
@@ -57,6 +62,8 @@ class Participant {
   [[nodiscard]] fdds::DomainParticipant* native() const { return participant_; }
   [[nodiscard]] uint32_t domain_id() const { return domain_id_; }
   [[nodiscard]] bool uses_argus_profile() const { return argus_profile_; }
+  /// The keystore identity this participant authenticated with; empty when security is off.
+  [[nodiscard]] const std::string& security_identity() const { return security_identity_; }
 
   /// The topic `name` of type `type` (registered on first use with TypeInformation and
   /// TypeObject auto-fill off, so that other vendors' DDS can match). Throws on a type clash.
@@ -75,6 +82,7 @@ class Participant {
   fdds::Subscriber* subscriber_ = nullptr;
   uint32_t domain_id_ = 0;
   bool argus_profile_ = true;
+  std::string security_identity_;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;      // guarded by mutex_
   std::map<std::string, fdds::TypeSupport> types_;  // guarded by mutex_

@@ -12,6 +12,7 @@
 #include "common/dds/discovery.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/raw_type.hpp"
+#include "common/dds/security.hpp"
 #include "common/introspect/rate_meter.hpp"
 
 namespace argus::introspect {
@@ -28,6 +29,7 @@ struct Observer {
           o.name = name;
           o.listener = &monitor;
           o.participant_profile = qos::kParticipantUdp;  // a look must never crash the looker
+          o.security_identity = dds::resolve_identity("", "tools");  // with a keystore
           return o;
         }()) {}
   dds::DiscoveryMonitor monitor;  // declared first: outlives the participant

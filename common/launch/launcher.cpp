@@ -84,13 +84,13 @@ std::string ready_rule_text(const ProcessPlan& p) {
 // The launcher's view of DDS: service status of every process and first samples on topics.
 class ReadinessWatch {
  public:
-  explicit ReadinessWatch(uint32_t domain)
-      : status_participant_(options(domain, "argus-launch", &monitor_)),
+  ReadinessWatch(uint32_t domain, const std::string& keystore)
+      : status_participant_(options(domain, "argus-launch", keystore, &monitor_)),
         status_(status_participant_, topics::kServiceStatus, qos::kStatus,
                 dds::ReaderOptions{1024}),
         // Raw readers use a participant of their own (a type name has one serializer per
         // participant, and system/status is read typed above).
-        raw_participant_(options(domain, "argus-launch-probe", nullptr)) {}
+        raw_participant_(options(domain, "argus-launch-probe", keystore, nullptr)) {}
 
   // READY (or later) reported by the process `name` with this pid.
   bool status_ready(const std::string& name, pid_t pid) {
@@ -120,11 +120,13 @@ class ReadinessWatch {
 
  private:
   static dds::ParticipantOptions options(uint32_t domain, const std::string& name,
-                                         dds::DiscoveryMonitor* listener) {
+                                         const std::string& keystore, dds::DiscoveryMonitor* listener) {
     dds::ParticipantOptions o;
     o.domain_id = domain;
     o.name = name;
     o.listener = listener;
+    o.security_keystore = keystore;
+    o.security_identity = kLauncherIdentity;
     // UDP only: the launcher must outlive any child, also one killed inside a Fast DDS
     // shared-memory lock (see the profile's comment).
     o.participant_profile = qos::kParticipantUdp;
@@ -159,7 +161,7 @@ int Launcher::run(app::ShutdownSignal& shutdown) {
       std::to_string(plan_.processes.size()) + " processes on DDS domain " +
       std::to_string(plan_.domain_id) + "; run folder " + run_dir_);
 
-  auto watch = std::make_unique<ReadinessWatch>(plan_.domain_id);
+  auto watch = std::make_unique<ReadinessWatch>(plan_.domain_id, plan_.keystore);
   std::vector<Child> children(plan_.processes.size());
   std::map<std::string, Child*> by_name;
   for (size_t i = 0; i < children.size(); ++i) {
@@ -189,6 +191,10 @@ int Launcher::run(app::ShutdownSignal& shutdown) {
     spec.env = p.env;
     spec.env["ARGUS_DOMAIN"] = std::to_string(plan_.domain_id);
     spec.env["ARGUS_RUN_DIR"] = run_dir_;
+    if (!plan_.keystore.empty()) {
+      spec.env["ARGUS_SECURITY_KEYSTORE"] = plan_.keystore;
+      spec.env["ARGUS_SECURITY_IDENTITY"] = p.name;
+    }
     spec.stdout_fd = fds[1];
     spec.stderr_fd = fds[1];
     c.pid = spawn(spec);

@@ -12,6 +12,7 @@
 #include "common/core/install_paths.hpp"
 #include "common/core/time.hpp"
 #include "common/dds/participant.hpp"
+#include "common/dds/security.hpp"
 #include "launch.pb.h"
 
 namespace argus::launch {
@@ -166,6 +167,33 @@ LaunchPlan load_plan(const std::string& manifest_path, const LaunchOverrides& ov
     }
   }
   plan.processes = start_order(std::move(plan.processes), cfg);
+
+  // Security: every process needs its identity (and the launcher its own) before anything
+  // starts; a missing one is named here with the command that makes it.
+  std::optional<std::string> keystore;
+  if (!overrides.keystore.empty()) {
+    keystore = fs::absolute(overrides.keystore).lexically_normal().string();
+  } else if (!m.keystore().empty()) {
+    const fs::path k = fs::path(m.keystore()).is_absolute() ? fs::path(m.keystore()) : base / m.keystore();
+    keystore = k.lexically_normal().string();
+  } else {
+    keystore = dds::resolve_keystore("");
+  }
+  if (keystore) {
+    plan.keystore = fs::absolute(*keystore).lexically_normal().string();
+    std::vector<std::string> identities{kLauncherIdentity};
+    for (const auto& p : plan.processes) identities.push_back(p.name);
+    std::string missing;
+    for (const auto& id : identities) {
+      if (!fs::is_directory(fs::path(plan.keystore) / "identities" / id)) missing += " " + id;
+    }
+    cfg.check(fs::is_directory(plan.keystore), "keystore",
+              "keystore '" + plan.keystore + "' is not a folder: make it with deploy/security/make_keystore.sh " +
+                  plan.keystore);
+    cfg.check(missing.empty(), "keystore",
+              "keystore '" + plan.keystore + "' lacks the identities" + missing +
+                  ": add them with deploy/security/make_keystore.sh " + plan.keystore + missing);
+  }
   return plan;
 }
 

@@ -36,7 +36,12 @@ struct LaunchPlan {
   std::string run_root;
   std::chrono::milliseconds grace{3000};
   std::vector<ProcessPlan> processes;  ///< in start order (dependencies first)
+  /// DDS Security keystore (absolute), empty when off; identities checked to exist.
+  std::string keystore;
 };
+
+/// Identity of the launcher's own participants in a keystore.
+inline constexpr const char* kLauncherIdentity = "launch";
 
 struct LaunchOverrides {
   std::optional<uint32_t> domain;     ///< --domain
@@ -46,6 +51,7 @@ struct LaunchOverrides {
   /// --arg NAME=ARGUMENT: appended to the arguments of process NAME, in order (e.g.
   /// "nav=--goal-name=wide_straight" picks a goal without editing the scenario).
   std::vector<std::string> process_args;
+  std::string keystore;               ///< --keystore DIR (beats the manifest)
 };
 
 /// Loads and checks `manifest_path`. Throws argus::Error(kUsage).

@@ -28,6 +28,9 @@ Command add_launch(CLI::App& app) {
   app.add_option("--arg", o->overrides.process_args,
                  "Append an argument to one process: PROCESS=ARGUMENT (repeatable), e.g. "
                  "nav=--goal-name=wide_straight");
+  app.add_option("--keystore", o->overrides.keystore,
+                 "DDS Security keystore (deploy/security/make_keystore.sh): authenticate, "
+                 "check access and encrypt everything (beats the manifest's keystore)");
   app.add_flag("--check", o->check_only, "Check the manifest, print the start order and exit");
   app.footer(
       "Starts the processes in dependency order, waits for each one's readiness, prefixes their\n"
@@ -37,8 +40,9 @@ Command add_launch(CLI::App& app) {
     o->overrides.domain = o->domain;
     launch::LaunchPlan plan = launch::load_plan(o->manifest, o->overrides);
     if (o->check_only) {
-      std::printf("manifest %s: %zu processes on domain %u, start order:\n", plan.manifest_path.c_str(),
-                  plan.processes.size(), plan.domain_id);
+      std::printf("manifest %s: %zu processes on domain %u%s, start order:\n", plan.manifest_path.c_str(),
+                  plan.processes.size(), plan.domain_id,
+                  plan.keystore.empty() ? "" : (", DDS Security with " + plan.keystore).c_str());
       for (const auto& p : plan.processes) std::printf("  %s  (%s)\n", p.name.c_str(), p.binary.c_str());
       return 0;
     }

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("argus ") + argus::app::version());
   app.require_subcommand(1);
   app.footer("Exit codes: 0 done, 1 runtime failure, 2 bad usage or config.\n"
-             "Environment: ARGUS_DOMAIN, ARGUS_DDS_PROFILES, ARGUS_LOG_LEVEL.");
+             "Environment: ARGUS_DOMAIN, ARGUS_DDS_PROFILES, ARGUS_SECURITY_KEYSTORE,\n"
+             "ARGUS_SECURITY_IDENTITY (default 'tools'; the launcher uses 'launch'), ARGUS_LOG_LEVEL.");
   std::vector<std::pair<CLI::App*, argus::cli::Command>> commands;
   auto* launch = app.add_subcommand("launch", "Run the processes of a scenario manifest");
   commands.emplace_back(launch, argus::cli::add_launch(*launch));

@@ -40,3 +40,10 @@ target_compile_definitions(surveillance_integration_test PRIVATE
 argus_add_gtest(NAME gaze_integration_test SOURCES gaze_test.cpp
   LIBS argus_test_support argus_dds argus_msgs argus_config argus_world LABELS integration)
 add_dependencies(gaze_integration_test argus argus-dynamics argus-camera argus-surveillance argus-gaze argus-record)
+
+# DDS Security (issue 11): keystore by deploy/security/make_keystore.sh, scenarios encrypted.
+argus_add_gtest(NAME security_integration_test SOURCES security_test.cpp
+  LIBS argus_test_support argus_dds argus_msgs ${OpenCV_LIBS} LABELS integration)
+target_include_directories(security_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(security_integration_test argus argus-dynamics argus-camera argus-surveillance argus-gaze
+  argus-record argus-nav)

@@ -61,7 +61,7 @@ double report_value(const std::string& text, const std::string& name) {
 }
 
 Scenario::Scenario(const std::string& manifest, const std::vector<std::string>& extra_args)
-    : run_root_(temp_folders().make("argus_runs").string()) {
+    : extra_args_(extra_args), run_root_(temp_folders().make("argus_runs").string()) {
   std::vector<std::string> args{"launch", manifest, "--domain", domain_.str(), "--run-root",
                                 run_root_};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
@@ -125,6 +125,11 @@ dds::Participant& Scenario::participant() {
     o.domain_id = domain_.id();
     o.profiles_file = std::string(ARGUS_SOURCE_DIR) + "/deploy/profiles/argus_default.xml";
     o.name = "test";
+    // A secure run (--keystore K among the launcher's arguments): the test is identity "test".
+    for (size_t i = 0; i + 1 < extra_args_.size(); ++i) {
+      if (extra_args_[i] == "--keystore") o.security_keystore = extra_args_[i + 1];
+    }
+    o.security_identity = "test";
     participant_ = std::make_unique<dds::Participant>(o);
   }
   return *participant_;

@@ -75,6 +75,7 @@ class Scenario {
 
  private:
   DomainLease domain_;
+  std::vector<std::string> extra_args_;
   std::string run_root_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<Process> launcher_;

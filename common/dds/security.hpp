@@ -1,0 +1,53 @@
+#pragma once
+// DDS Security for argus participants (issue 11): the builtin PKI-DH authentication,
+// Access-Permissions access control and AES-GCM-GMAC cryptography of Fast DDS, configured from
+// a keystore made by deploy/security/make_keystore.sh (layout there, modelled on SROS2's).
+//
+// Security is on when a keystore is named: dds.security_keystore in the service config, else
+// ARGUS_SECURITY_KEYSTORE (the launcher sets it for its children with --keystore). The identity
+// is ParticipantOptions::security_identity, else ARGUS_SECURITY_IDENTITY (the launcher sets the
+// process name), else the participant name. Every file is checked before Fast DDS sees it, so a
+// missing, foreign or tampered file stops start-up with an error naming it, not with a
+// participant that silently never matches.
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <optional>
+#include <string>
+
+namespace argus::dds {
+
+struct SecurityFiles {
+  std::string keystore;
+  std::string identity;
+  std::string ca_cert;        // public/ca.cert.pem: identity CA and permissions CA
+  std::string governance;     // public/governance.p7s
+  std::string cert;           // identities/<identity>/cert.pem
+  std::string key;            // identities/<identity>/key.pem
+  std::string permissions;    // identities/<identity>/permissions.p7s
+};
+
+/// The keystore to use: `configured` if not empty, else ARGUS_SECURITY_KEYSTORE; nullopt when
+/// neither names one (security off).
+[[nodiscard]] std::optional<std::string> resolve_keystore(const std::string& configured);
+
+/// The identity: `explicit_identity` if not empty, else ARGUS_SECURITY_IDENTITY, else
+/// `participant_name`.
+[[nodiscard]] std::string resolve_identity(const std::string& explicit_identity,
+                                           const std::string& participant_name);
+
+/// The files of `identity` in `keystore`. Throws a usage error naming the first missing file
+/// and how to make it.
+[[nodiscard]] SecurityFiles locate_security_files(const std::string& keystore,
+                                                  const std::string& identity);
+
+/// Checks what Fast DDS would refuse, with argus errors (usage): the CA and the identity
+/// certificate parse, the certificate is signed by the CA and valid now, the key is the
+/// certificate's, governance and permissions carry S/MIME signatures of the CA over unchanged
+/// content, and the permissions name the certificate's subject.
+void verify_security_files(const SecurityFiles& files);
+
+/// Adds the plugin properties for `files` to a participant QoS.
+void apply_security(const SecurityFiles& files, eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+}  // namespace argus::dds

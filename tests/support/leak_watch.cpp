@@ -1,0 +1,105 @@
+#include "tests/support/leak_watch.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <linux/if_ether.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
+#include <netinet/ip.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+namespace argus::test {
+namespace {
+
+bool contains(const uint8_t* data, size_t size, const std::string& marker) {
+  return memmem(data, size, marker.data(), marker.size()) != nullptr;
+}
+
+}  // namespace
+
+LeakWatch::LeakWatch(std::string marker) : marker_(std::move(marker)) {
+  socket_ = ::socket(AF_PACKET, SOCK_RAW | SOCK_CLOEXEC, htons(ETH_P_ALL));
+  if (socket_ < 0) {
+    throw std::runtime_error(std::string("LeakWatch: cannot open a packet socket (needs root): ") +
+                             std::strerror(errno));
+  }
+  sockaddr_ll addr{};
+  addr.sll_family = AF_PACKET;
+  addr.sll_protocol = htons(ETH_P_ALL);
+  addr.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
+  if (::bind(socket_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(socket_);
+    throw std::runtime_error(std::string("LeakWatch: cannot bind to lo: ") + std::strerror(errno));
+  }
+  timeval tv{0, 100000};  // the sniffer looks at stop_ every 100 ms
+  ::setsockopt(socket_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  int buf = 8 << 20;
+  ::setsockopt(socket_, SOL_SOCKET, SO_RCVBUF, &buf, sizeof buf);
+  sniffer_ = std::thread([this] { sniff(); });
+  scanner_ = std::thread([this] { scan_shm(); });
+}
+
+LeakWatch::~LeakWatch() {
+  stop_ = true;
+  sniffer_.join();
+  scanner_.join();
+  ::close(socket_);
+}
+
+std::string LeakWatch::shm_hit_file() const {
+  std::lock_guard<std::mutex> lock(hit_mutex_);
+  return hit_file_;
+}
+
+void LeakWatch::sniff() {
+  std::vector<uint8_t> buf(1 << 17);
+  while (!stop_) {
+    const ssize_t n = ::recv(socket_, buf.data(), buf.size(), 0);
+    if (n <= 0) continue;
+    // On lo a frame is a 14-byte (zero) Ethernet header, then IPv4.
+    const auto size = static_cast<size_t>(n);
+    if (size < 14 + sizeof(iphdr)) continue;
+    const auto* ip = reinterpret_cast<const iphdr*>(buf.data() + 14);
+    if (ip->version != 4 || ip->protocol != IPPROTO_UDP) continue;
+    ++udp_packets_;
+    if (contains(buf.data(), size, marker_)) ++udp_hits_;
+  }
+}
+
+void LeakWatch::scan_shm() {
+  namespace fs = std::filesystem;
+  while (!stop_) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+      const int fd = ::open(e.path().c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) continue;
+      struct stat st {};
+      if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+        const auto size = static_cast<size_t>(st.st_size);
+        void* p = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
+        if (p != MAP_FAILED) {
+          if (contains(static_cast<const uint8_t*>(p), size, marker_)) {
+            ++shm_hits_;
+            std::lock_guard<std::mutex> lock(hit_mutex_);
+            hit_file_ = e.path().filename().string();
+          }
+          ::munmap(p, size);
+        }
+      }
+      ::close(fd);
+    }
+    ++shm_scans_;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+}  // namespace argus::test
