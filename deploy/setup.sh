@@ -15,6 +15,9 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler libcli11-dev nlohmann-json3-dev
   # recordings: chunk compression
   libzstd-dev liblz4-dev zlib1g-dev
+  # DDS Security keystores (deploy/security/make_keystore.sh, common/dds/security) and the
+  # multi-host tests' network namespaces (ip netns, veth)
+  openssl libssl-dev iproute2
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real test data: vtest.avi, tree.avi, rubberwhale1/2.png
