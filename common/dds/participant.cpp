@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <unistd.h>
 
@@ -66,6 +67,27 @@ void set_fastdds_log_verbosity() {
   }
 }
 
+// ROS_DISCOVERY_SERVER=IP:PORT[;IP:PORT...] (Fast DDS' own variable, the n-th entry being
+// server id n, as `fastdds discovery -i n` expects): the participant becomes a client of those
+// servers. Fast DDS applies the variable by itself only to participants on its built-in
+// transports, and argus' profiles define their own, so it is applied here. A participant that
+// watches discovery (a listener: recorder, launcher, topic tools, the lockstep master) must
+// learn of every endpoint, also those it does not match: a SUPER_CLIENT; the others CLIENTs.
+void apply_discovery_server(fdds::DomainParticipantQos& qos, bool watches_discovery) {
+  namespace frtps = eprosima::fastdds::rtps;
+  if (frtps::ros_discovery_server_env().empty()) return;
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  if (discovery.discoveryProtocol != eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) return;
+  frtps::RemoteServerList_t servers;
+  if (!frtps::load_environment_server_info(servers) || servers.empty()) {
+    throw usage_error("ROS_DISCOVERY_SERVER='" + frtps::ros_discovery_server_env() +
+                      "': expected IP:PORT[;IP:PORT...] of Fast DDS discovery servers");
+  }
+  discovery.discoveryProtocol = watches_discovery ? eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                                  : eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers = servers;
+}
+
 }  // namespace
 
 uint32_t resolve_domain(std::optional<uint32_t> flag, uint32_t config_value) {
@@ -112,6 +134,7 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     qos = factory->get_default_participant_qos();
   }
   qos.name(options.name);
+  apply_discovery_server(qos, options.listener != nullptr);
   std::optional<SecurityFiles> security;
   if (const auto keystore = resolve_keystore(options.security_keystore)) {
     security = locate_security_files(*keystore, resolve_identity(options.security_identity, options.name));

@@ -47,3 +47,9 @@ argus_add_gtest(NAME security_integration_test SOURCES security_test.cpp
 target_include_directories(security_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(security_integration_test argus argus-dynamics argus-camera argus-surveillance argus-gaze
   argus-record argus-nav)
+
+# More than one host (issue 11): two network namespaces joined by a veth pair, LAN profile.
+argus_add_gtest(NAME multi_host_integration_test SOURCES multi_host_test.cpp
+  LIBS argus_test_support LABELS integration)
+target_link_libraries(multi_host_integration_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(multi_host_integration_test argus argus-camera argus-surveillance argus-record)

@@ -1,6 +1,6 @@
 # Test support: random DDS domains, child processes, /dev/shm bookkeeping.
 add_library(argus_test_support STATIC process.cpp domain.cpp scenario.cpp recording.cpp
-  leak_watch.cpp)
+  leak_watch.cpp netns.cpp)
 target_include_directories(argus_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(argus_test_support PUBLIC argus_core argus_launch argus_dds argus_record GTest::gtest)
 target_compile_definitions(argus_test_support PUBLIC
