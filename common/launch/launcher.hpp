@@ -3,8 +3,9 @@
 // forwards their output, restarts them per policy, and stops them all in reverse order.
 //
 // Exit code of run(): 0 when stopped by a signal or when the process that ends the run exited
-// 0; that process' own code when it failed; 1 (with the process and reason logged) when a
-// process was not ready in time, could not be started, or a required process died.
+// 0; that process' own code when it failed, and a required process' own code when it exited
+// without a restart left (128 + signal when killed); 1 (with the process and reason logged)
+// when a process was not ready in time or could not be started.
 
 #include <string>
 
