@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cinttypes>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #include "argus/msg/sensorPubSubTypes.h"
@@ -53,6 +54,7 @@ int run(const argus::config::ImageProbeConfig& cfg, uint32_t domain,
       break;
     }
     if (!reader.take(image, &meta, 100ms)) continue;
+    if (cfg.process_delay_ms() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(cfg.process_delay_ms()));
     const int64_t now_wall = argus::time::wall_clock_ns();
     ++received;
     status.add_in();
