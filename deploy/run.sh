@@ -43,6 +43,8 @@ case "$cmd" in
       # other AddressSanitizer check (leaks included) stays on. UB stops the test.
       export ASAN_OPTIONS="${ASAN_OPTIONS:-new_delete_type_mismatch=0}"
       export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+      # Leaks inside third-party libraries, each explained in the file.
+      export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/sanitizer/lsan.supp}"
     fi
     # The official MCAP reader for the recording tests (versions pinned in package-lock.json).
     if [ ! -d "$root/tests/mcap_check/node_modules/@mcap/core" ]; then

@@ -27,6 +27,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -206,7 +207,13 @@ TEST_F(Security, TheMarkerOfTheImagesIsRecordedButNeitherInSharedMemoryNorOnTheW
 
 TEST_F(Security, ForeignUnsecuredAndUnpermittedParticipantsReceiveNothing) {
   DomainLease d;
-  Process cam(binary_path("argus-camera"), camera_args(d, "argus_participant"), secure_env(*keystore_, "camera"));
+  auto env = secure_env(*keystore_, "camera");
+  if (const char* asan = std::getenv("ASAN_OPTIONS")) {
+    // Under ASan: full allocation stacks, so that the suppression of Fast DDS' leak on a failed
+    // handshake (tests/sanitizer/lsan.supp) can match its frames.
+    env["ASAN_OPTIONS"] = std::string(asan) + ":fast_unwind_on_malloc=0";
+  }
+  Process cam(binary_path("argus-camera"), camera_args(d, "argus_participant"), env);
   // The rightful identity receives (the camera runs and the reader works).
   {
     dds::Participant rightful(participant(d, *keystore_, "test"));

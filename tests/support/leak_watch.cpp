@@ -68,8 +68,9 @@ void LeakWatch::sniff() {
     // On lo a frame is a 14-byte (zero) Ethernet header, then IPv4.
     const auto size = static_cast<size_t>(n);
     if (size < 14 + sizeof(iphdr)) continue;
-    const auto* ip = reinterpret_cast<const iphdr*>(buf.data() + 14);
-    if (ip->version != 4 || ip->protocol != IPPROTO_UDP) continue;
+    iphdr ip{};  // copied out: at offset 14 the header is not 4-byte aligned
+    std::memcpy(&ip, buf.data() + 14, sizeof ip);
+    if (ip.version != 4 || ip.protocol != IPPROTO_UDP) continue;
     ++udp_packets_;
     if (contains(buf.data(), size, marker_)) ++udp_hits_;
   }
