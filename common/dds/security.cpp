@@ -19,8 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kMakeKeystore = "deploy/security/make_keystore.sh";
-
 template <typename T, void (*F)(T*)>
 struct Deleter {
   void operator()(T* p) const { F(p); }
@@ -72,7 +70,7 @@ std::string verified_content(const std::string& path, X509* ca, const std::strin
   Bio content(content_raw);
   if (!p7) {
     throw usage_error("security: " + what + " " + path + " is not an S/MIME signed document (" +
-                      openssl_reason() + "); make it with " + kMakeKeystore);
+                      openssl_reason() + "); make it with " + kMakeKeystoreScript);
   }
   Store store(X509_STORE_new());
   X509_STORE_add_cert(store.get(), ca);
@@ -81,7 +79,7 @@ std::string verified_content(const std::string& path, X509* ca, const std::strin
     throw usage_error("security: the signature of " + what + " " + path +
                       " does not verify against the keystore's CA (the file was changed after "
                       "signing, or another CA signed it: " + openssl_reason() +
-                      "); sign it again with " + kMakeKeystore);
+                      "); sign it again with " + kMakeKeystoreScript);
   }
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
@@ -113,6 +111,10 @@ std::string file_uri(const std::string& path) { return "file://" + path; }
 
 }  // namespace
 
+std::string identity_dir(const std::string& keystore, const std::string& identity) {
+  return (fs::path(keystore) / "identities" / identity).string();
+}
+
 std::optional<std::string> resolve_keystore(const std::string& configured) {
   if (!configured.empty()) return configured;
   if (const char* env = std::getenv("ARGUS_SECURITY_KEYSTORE"); env != nullptr && *env != '\0') {
@@ -132,10 +134,10 @@ std::string resolve_identity(const std::string& explicit_identity, const std::st
 SecurityFiles locate_security_files(const std::string& keystore, const std::string& identity) {
   if (!fs::is_directory(keystore)) {
     throw usage_error("security: keystore '" + keystore + "' is not a folder: make one with " +
-                      kMakeKeystore + " " + keystore);
+                      kMakeKeystoreScript + " " + keystore);
   }
   const fs::path ks = fs::absolute(keystore);
-  const fs::path id = ks / "identities" / identity;
+  const fs::path id = identity_dir(ks.string(), identity);
   SecurityFiles f;
   f.keystore = ks.string();
   f.identity = identity;
@@ -147,16 +149,16 @@ SecurityFiles locate_security_files(const std::string& keystore, const std::stri
   for (const auto* p : {&f.ca_cert, &f.governance}) {
     if (!fs::exists(*p)) {
       throw usage_error("security: " + *p + " missing: the keystore is incomplete; make it with " +
-                        kMakeKeystore + " " + keystore);
+                        kMakeKeystoreScript + " " + keystore);
     }
   }
   if (!fs::is_directory(id)) {
     throw usage_error("security: keystore '" + keystore + "' has no identity '" + identity +
-                      "': add it with " + kMakeKeystore + " " + keystore + " " + identity);
+                      "': add it with " + kMakeKeystoreScript + " " + keystore + " " + identity);
   }
   for (const auto* p : {&f.cert, &f.key, &f.permissions}) {
     if (!fs::exists(*p)) {
-      throw usage_error("security: " + *p + " missing: remake the identity with " + kMakeKeystore +
+      throw usage_error("security: " + *p + " missing: remake the identity with " + kMakeKeystoreScript +
                         " " + keystore + " --force " + identity);
     }
   }
@@ -204,7 +206,7 @@ void verify_security_files(const SecurityFiles& f) {
   if (!not_after) throw usage_error("security: permissions " + f.permissions + " have no valid <not_after>");
   if (*not_after < std::time(nullptr)) {
     throw usage_error("security: permissions " + f.permissions + " expired at " +
-                      element(permissions, "not_after") + " UTC: make new ones with " + kMakeKeystore);
+                      element(permissions, "not_after") + " UTC: make new ones with " + kMakeKeystoreScript);
   }
 }
 

@@ -17,6 +17,12 @@
 
 namespace argus::dds {
 
+/// The script that makes and extends keystores (named in every error that a keystore causes).
+inline constexpr const char* kMakeKeystoreScript = "deploy/security/make_keystore.sh";
+
+/// The folder of `identity` in `keystore` (its certificate, key and permissions).
+[[nodiscard]] std::string identity_dir(const std::string& keystore, const std::string& identity);
+
 struct SecurityFiles {
   std::string keystore;
   std::string identity;

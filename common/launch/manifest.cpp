@@ -170,29 +170,22 @@ LaunchPlan load_plan(const std::string& manifest_path, const LaunchOverrides& ov
 
   // Security: every process needs its identity (and the launcher its own) before anything
   // starts; a missing one is named here with the command that makes it.
-  std::optional<std::string> keystore;
-  if (!overrides.keystore.empty()) {
-    keystore = fs::absolute(overrides.keystore).lexically_normal().string();
-  } else if (!m.keystore().empty()) {
-    const fs::path k = fs::path(m.keystore()).is_absolute() ? fs::path(m.keystore()) : base / m.keystore();
-    keystore = k.lexically_normal().string();
-  } else {
-    keystore = dds::resolve_keystore("");
+  std::optional<std::string> keystore = dds::resolve_keystore(overrides.keystore);
+  if (overrides.keystore.empty() && !m.keystore().empty()) {
+    keystore = fs::path(m.keystore()).is_absolute() ? m.keystore() : (base / m.keystore()).string();
   }
   if (keystore) {
     plan.keystore = fs::absolute(*keystore).lexically_normal().string();
-    std::vector<std::string> identities{kLauncherIdentity};
-    for (const auto& p : plan.processes) identities.push_back(p.name);
-    std::string missing;
-    for (const auto& id : identities) {
-      if (!fs::is_directory(fs::path(plan.keystore) / "identities" / id)) missing += " " + id;
-    }
+    const std::string make = std::string(dds::kMakeKeystoreScript) + " " + plan.keystore;
     cfg.check(fs::is_directory(plan.keystore), "keystore",
-              "keystore '" + plan.keystore + "' is not a folder: make it with deploy/security/make_keystore.sh " +
-                  plan.keystore);
+              "keystore '" + plan.keystore + "' is not a folder: make it with " + make);
+    std::string missing;
+    if (!fs::is_directory(dds::identity_dir(plan.keystore, kLauncherIdentity))) missing += std::string(" ") + kLauncherIdentity;
+    for (const auto& p : plan.processes) {
+      if (!fs::is_directory(dds::identity_dir(plan.keystore, p.name))) missing += " " + p.name;
+    }
     cfg.check(missing.empty(), "keystore",
-              "keystore '" + plan.keystore + "' lacks the identities" + missing +
-                  ": add them with deploy/security/make_keystore.sh " + plan.keystore + missing);
+              "keystore '" + plan.keystore + "' lacks the identities" + missing + ": add them with " + make + missing);
   }
   return plan;
 }

@@ -104,8 +104,4 @@ int cdr_decode(const uint8_t* data, size_t size) {
 
 }  // namespace argus::fuzz
 
-#ifdef ARGUS_FUZZ_ENTRY
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return argus::fuzz::cdr_decode(data, size);
-}
-#endif
+ARGUS_FUZZ_TARGET(argus::fuzz::cdr_decode)

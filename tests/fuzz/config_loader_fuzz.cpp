@@ -150,8 +150,4 @@ int config_loader(const uint8_t* data, size_t size) {
 
 }  // namespace argus::fuzz
 
-#ifdef ARGUS_FUZZ_ENTRY
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return argus::fuzz::config_loader(data, size);
-}
-#endif
+ARGUS_FUZZ_TARGET(argus::fuzz::config_loader)

@@ -27,3 +27,11 @@ void write_file(const std::string& path, const uint8_t* data, size_t size);
 [[noreturn]] void fail(const std::string& what);
 
 }  // namespace argus::fuzz
+
+/// libFuzzer's entry point calling `body`, in the fuzz target build only (ARGUS_FUZZ_ENTRY).
+#ifdef ARGUS_FUZZ_ENTRY
+#define ARGUS_FUZZ_TARGET(body) \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { return body(data, size); }
+#else
+#define ARGUS_FUZZ_TARGET(body)
+#endif

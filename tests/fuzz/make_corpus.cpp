@@ -3,8 +3,6 @@
 // project's MCAP writer (no compression, zstd, lz4, a torn one). The config corpus is copies
 // of deploy/*.pbtxt (deploy/fuzz.sh). Built only with ARGUS_FUZZ.
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,19 +22,12 @@
 #include "argus/msg/vehiclePubSubTypes.h"
 #include "common/idl/idl_types.hpp"
 #include "common/record/mcap_writer.hpp"
+#include "tests/support/cdr.hpp"
 
 namespace fs = std::filesystem;
 using namespace argus;
 
 namespace {
-
-template <typename PubSubType>
-std::vector<uint8_t> cdr(typename PubSubType::type& m) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-  if (!type.serialize(&m, &payload)) throw std::runtime_error("serialize failed");
-  return {payload.data, payload.data + payload.length};
-}
 
 void write(const fs::path& p, const std::vector<uint8_t>& bytes) {
   std::ofstream out(p, std::ios::binary);
@@ -77,15 +68,15 @@ void cdr_corpus(const fs::path& dir) {
 #define ARGUS_FUZZ_TYPE(T)                                                              \
   {                                                                                     \
     msg::T m;                                                                           \
-    write(dir / ("default_" #T), with_selector(index, cdr<msg::T##PubSubType>(m)));     \
+    write(dir / ("default_" #T), with_selector(index, test::serialize_sample<msg::T##PubSubType>(m)));     \
     ++index;                                                                            \
   }
 #include "tests/fuzz/cdr_types.inc"
 #undef ARGUS_FUZZ_TYPE
   auto image = small_image();
-  write(dir / "image_2x2", with_selector(4, cdr<msg::ImagePubSubType>(image)));
+  write(dir / "image_2x2", with_selector(4, test::serialize_sample<msg::ImagePubSubType>(image)));
   auto tracks = two_tracks();
-  write(dir / "tracklist_2", with_selector(25, cdr<msg::TrackListPubSubType>(tracks)));
+  write(dir / "tracklist_2", with_selector(25, test::serialize_sample<msg::TrackListPubSubType>(tracks)));
 }
 
 void mcap_file(const fs::path& p, record::Compression compression, const idl::TypeRegistry& reg) {
@@ -103,11 +94,11 @@ void mcap_file(const fs::path& p, record::Compression compression, const idl::Ty
                                    {reinterpret_cast<const uint8_t*>(clock_text.data()), clock_text.size()});
   const uint16_t c2 = w.add_channel(s2, "clock", "cdr", {});
   auto image = small_image();
-  const auto bytes = cdr<msg::ImagePubSubType>(image);
+  const auto bytes = test::serialize_sample<msg::ImagePubSubType>(image);
   msg::Clock clock;
   for (uint32_t i = 0; i < 3; ++i) {
     clock.stamp_ns(1000 * i);
-    const auto cb = cdr<msg::ClockPubSubType>(clock);
+    const auto cb = test::serialize_sample<msg::ClockPubSubType>(clock);
     w.write(c, i, 1000 * i, 1000 * i, bytes);
     w.write(c2, i, 1000 * i + 1, 1000 * i + 1, cb);
   }

@@ -140,8 +140,4 @@ int mcap_reader(const uint8_t* data, size_t size) {
 
 }  // namespace argus::fuzz
 
-#ifdef ARGUS_FUZZ_ENTRY
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return argus::fuzz::mcap_reader(data, size);
-}
-#endif
+ARGUS_FUZZ_TARGET(argus::fuzz::mcap_reader)

@@ -51,12 +51,10 @@ add_dependencies(security_integration_test argus argus-dynamics argus-camera arg
 # More than one host (issue 11): two network namespaces joined by a veth pair, LAN profile.
 argus_add_gtest(NAME multi_host_integration_test SOURCES multi_host_test.cpp
   LIBS argus_test_support LABELS integration)
-target_link_libraries(multi_host_integration_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(multi_host_integration_test argus argus-camera argus-surveillance argus-record)
 
 # kill -9 inside the scenarios (issue 11): restart in real time, a clean end in lockstep.
 argus_add_gtest(NAME fault_integration_test SOURCES fault_test.cpp load_test.cpp
   LIBS argus_test_support LABELS integration)
-target_link_libraries(fault_integration_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(fault_integration_test argus argus-camera argus-surveillance argus-record argus-dynamics argus-nav
   argus-image-probe)

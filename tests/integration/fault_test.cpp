@@ -10,33 +10,18 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <nlohmann/json.hpp>
-
 #include <fstream>
 #include <iterator>
 #include <regex>
 
 #include "tests/support/process.hpp"
+#include "tests/support/recording.hpp"
 #include "tests/support/scenario.hpp"
 
 namespace argus::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-nlohmann::json bag_info(const std::string& file) {
-  Process info(binary_path("argus"), {"bag", "info", "--json", file});
-  EXPECT_EQ(info.wait(30s), 0) << info.err();
-  return nlohmann::json::parse(info.out());
-}
-
-std::map<std::string, std::pair<int64_t, int64_t>> messages_and_lost(const nlohmann::json& info) {
-  std::map<std::string, std::pair<int64_t, int64_t>> out;
-  for (const auto& t : info["topics"]) {
-    out[t["topic"].get<std::string>()] = {t["messages"].get<int64_t>(), t["lost"].get<int64_t>()};
-  }
-  return out;
-}
 
 TEST(Faults, TrackerKilledInTheRealTimeScenarioIsRestartedAndTheRunGoesOn) {
   // The scenario's manifest with a restart policy for the tracker (configs made absolute).
@@ -73,14 +58,13 @@ TEST(Faults, TrackerKilledInTheRealTimeScenarioIsRestartedAndTheRunGoesOn) {
   EXPECT_EQ(published, 300);
   const std::string rec = find_file(s.run_dir(), "surveillance_vtest.mcap");
   ASSERT_FALSE(rec.empty()) << out;
-  const auto info = bag_info(rec);
-  EXPECT_TRUE(info["complete"].get<bool>());
-  const auto counts = messages_and_lost(info);
-  const auto [images, images_lost] = counts.at("camera/image");
+  const auto bag = bag_counts(rec);
+  EXPECT_TRUE(bag.complete) << bag.json;
+  const auto [images, images_lost] = bag.topics.at("camera/image");
   EXPECT_GE(images_lost, 0);
   EXPECT_EQ(images + images_lost, published) << "stored " << images << " + lost " << images_lost;
   // Tracks from both tracker instances: the restarted one tracked the rest of the video.
-  const auto [tracks, tracks_lost] = counts.at("surveillance/tracks");
+  const auto [tracks, tracks_lost] = bag.topics.at("surveillance/tracks");
   EXPECT_GT(tracks, 200) << "track lists stored (" << tracks_lost << " counted lost)";
   std::printf("tracker killed at frame ~80: images published %ld, stored %ld, lost %ld; track lists stored %ld\n",
               static_cast<long>(published), static_cast<long>(images), static_cast<long>(images_lost),
@@ -102,9 +86,9 @@ TEST(Faults, AKilledLockstepServiceEndsTheMissionAtOnceWithAReadableRecording) {
   s.expect_clean();
   const std::string rec = find_file(s.run_dir(), "uav_mission.mcap");
   ASSERT_FALSE(rec.empty()) << s.output();
-  const auto info = bag_info(rec);
-  EXPECT_TRUE(info["complete"].get<bool>()) << info.dump();  // the recorder was stopped, not killed
-  EXPECT_GT(messages_and_lost(info)["vehicle/state"].first, 10) << info.dump();
+  auto bag = bag_counts(rec);
+  EXPECT_TRUE(bag.complete) << bag.json;  // the recorder was stopped, not killed
+  EXPECT_GT(bag.topics["vehicle/state"].messages, 10) << bag.json;
 }
 
 }  // namespace

@@ -16,11 +16,10 @@
 
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include "tests/support/domain.hpp"
 #include "tests/support/netns.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/recording.hpp"
 #include "tests/support/scenario.hpp"
 
 namespace argus::test {
@@ -85,19 +84,13 @@ void run_across_hosts(bool discovery_server) {
   ASSERT_EQ(rec.wait(30s), 0) << rec.err();
   if (server) server->signal(SIGINT);
 
-  Process info(binary_path("argus"), {"bag", "info", "--json", file});
-  ASSERT_EQ(info.wait(30s), 0) << info.err();
-  const auto j = nlohmann::json::parse(info.out());
-  EXPECT_TRUE(j["complete"].get<bool>()) << info.out();
-  std::map<std::string, int64_t> messages, lost;
-  for (const auto& t : j["topics"]) {
-    messages[t["topic"].get<std::string>()] = t["messages"].get<int64_t>();
-    lost[t["topic"].get<std::string>()] = t["lost"].get<int64_t>();
-  }
-  EXPECT_EQ(messages["camera/image"], kFrames) << info.out();
-  EXPECT_EQ(messages["surveillance/tracks"], kFrames) << info.out();  // one track list per frame, made on B
-  EXPECT_EQ(lost["camera/image"], 0) << info.out();
-  EXPECT_EQ(lost["surveillance/tracks"], 0) << info.out();
+  const auto bag = bag_counts(file);
+  EXPECT_TRUE(bag.complete) << bag.json;
+  auto topics = bag.topics;
+  EXPECT_EQ(topics["camera/image"].messages, kFrames) << bag.json;
+  EXPECT_EQ(topics["surveillance/tracks"].messages, kFrames) << bag.json;  // one track list per frame, made on B
+  EXPECT_EQ(topics["camera/image"].lost, 0) << bag.json;
+  EXPECT_EQ(topics["surveillance/tracks"].lost, 0) << bag.json;
   // The images went over the link twice (to the tracker and to the recorder).
   EXPECT_GT(tx, 2 * kFrames * kImageBytes) << "bytes host A sent over the veth";
   std::printf("across hosts (%s): %d frames, %.1f MB sent by host A over the veth (%.2fx the images' bytes)\n",

@@ -2,7 +2,9 @@
 add_library(argus_test_support STATIC process.cpp domain.cpp scenario.cpp recording.cpp
   leak_watch.cpp netns.cpp)
 target_include_directories(argus_test_support PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(argus_test_support PUBLIC argus_core argus_launch argus_dds argus_record GTest::gtest)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(argus_test_support PUBLIC argus_core argus_launch argus_dds argus_record GTest::gtest
+  PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(argus_test_support PUBLIC
   ARGUS_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   ARGUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

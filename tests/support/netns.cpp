@@ -55,15 +55,14 @@ NetnsPair::NetnsPair(bool multicast) {
       if (multicast) ip({"-n", names_[h], "route", "add", "224.0.0.0/4", "dev", veths_[h]});
     }
   } catch (...) {
-    for (int h = 0; h < 2; ++h) {
-      Process p(ip_binary(), {"netns", "del", names_[h]});
-      (void)p.wait(10s);
-    }
+    remove();
     throw;
   }
 }
 
-NetnsPair::~NetnsPair() {
+NetnsPair::~NetnsPair() { remove(); }
+
+void NetnsPair::remove() noexcept {
   // Deleting a namespace deletes its end of the veth, and with it the pair.
   for (int h = 0; h < 2; ++h) {
     Process p(ip_binary(), {"netns", "del", names_[h]});

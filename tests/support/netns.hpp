@@ -30,6 +30,7 @@ class NetnsPair {
   [[nodiscard]] uint64_t tx_bytes(int host) const;
 
  private:
+  void remove() noexcept;  // both namespaces, if they exist
   std::string names_[2], addresses_[2], veths_[2];
 };
 

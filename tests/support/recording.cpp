@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "common/record/mcap_reader.hpp"
 #include "tests/support/domain.hpp"
 #include "tests/support/process.hpp"
@@ -41,6 +43,19 @@ std::vector<std::vector<uint8_t>> recorded_payloads(const std::string& file, con
   };
   (void)record::scan_mcap(file, v);
   return out;
+}
+
+BagCounts bag_counts(const std::string& file) {
+  Process info(binary_path("argus"), {"bag", "info", "--json", file});
+  if (info.wait(30s) != 0) throw std::runtime_error("argus bag info failed: " + info.err());
+  BagCounts c;
+  c.json = info.out();
+  const auto j = nlohmann::json::parse(c.json);
+  c.complete = j["complete"].get<bool>();
+  for (const auto& t : j["topics"]) {
+    c.topics[t["topic"].get<std::string>()] = {t["messages"].get<int64_t>(), t["lost"].get<int64_t>()};
+  }
+  return c;
 }
 
 }  // namespace argus::test
