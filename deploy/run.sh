@@ -3,7 +3,8 @@
 #
 #   deploy/run.sh demo    the UAV mission: take off, fly through the city on optical flow, land
 #                         at the goal; prints the summary and where the recording and picture are
-#   deploy/run.sh test    every unit and integration test (what CI runs)
+#   deploy/run.sh test    every unit and integration test (what CI runs); more arguments go to
+#                         ctest (-R NAME ...)
 #   deploy/run.sh build   set up and build only
 # Arguments after `demo` go to argus launch, e.g. --arg nav=--goal-name=wide_straight.
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo),
@@ -16,7 +17,7 @@ cmd="${1:-}"
 shift || true
 
 usage() {
-  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 }
 
@@ -37,21 +38,24 @@ case "$cmd" in
     ;;
   test)
     setup_and_build
+    timeout=300
     if [ -n "${ARGUS_SANITIZE:-}" ]; then
       # Fast DDS 2.9 itself deletes its RTPSReader through a base of another size
       # (new-delete-type-mismatch inside libfastrtps, not in argus): that check is off, every
       # other AddressSanitizer check (leaks included) stays on. UB stops the test.
       export ASAN_OPTIONS="${ASAN_OPTIONS:-new_delete_type_mismatch=0}"
       export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-      # Leaks inside third-party libraries, each explained in the file.
+      # Leaks and races inside third-party libraries, each explained in its file.
       export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/sanitizer/lsan.supp}"
+      export TSAN_OPTIONS="${TSAN_OPTIONS:-suppressions=$root/tests/sanitizer/tsan.supp:second_deadlock_stack=1:history_size=4}"
+      timeout=900  # instrumented processes are several times slower
     fi
     # The official MCAP reader for the recording tests (versions pinned in package-lock.json).
     if [ ! -d "$root/tests/mcap_check/node_modules/@mcap/core" ]; then
       (cd "$root/tests/mcap_check" && npm ci --no-audit --no-fund --loglevel=error)
     fi
     cd "$build"
-    ctest --output-on-failure -j 2 --timeout 300
+    ctest --output-on-failure -j 2 --timeout "$timeout" "$@"
     ;;
   demo)
     setup_and_build

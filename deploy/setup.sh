@@ -18,8 +18,8 @@ PACKAGES=(
   # DDS Security keystores (deploy/security/make_keystore.sh, common/dds/security) and the
   # multi-host tests' network namespaces (ip netns, veth)
   openssl libssl-dev iproute2
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; libfaketime steps the wall clock of a scenario in the clock-step test
+  libgtest-dev libgmock-dev libbenchmark-dev libfaketime
   # real test data: vtest.avi, tree.avi, rubberwhale1/2.png
   opencv-doc
 )

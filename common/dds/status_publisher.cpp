@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
+#include <sstream>
+
+#include "common/core/log.hpp"
 #include "common/core/time.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/topics.hpp"
@@ -41,6 +45,20 @@ void StatusPublisher::set_state(msg::ServiceState state, const std::string& text
   cv_.notify_all();
 }
 
+void StatusPublisher::report_clock_step(const time::ClockStep& step) {
+  const uint64_t n = clock_steps_.fetch_add(1) + 1;
+  std::ostringstream text;
+  text.setf(std::ios::fixed);
+  text.precision(3);
+  text << "the wall clock stepped " << (step.step_ns > 0 ? "ahead " : "back ") << std::abs(time::ns_to_s(step.step_ns))
+       << " s (step " << n << "); REALTIME stamps jump with it";
+  ARGUS_WARN(text.str());
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_.text(text.str().substr(0, msg::STATUS_TEXT_MAX));
+  changed_ = true;
+  cv_.notify_all();
+}
+
 msg::ServiceState StatusPublisher::state() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return status_.state();
@@ -65,6 +83,7 @@ void StatusPublisher::publish_locked() {
   status_.messages_out(out_.load());
   status_.input_errors(input_errors_.load());
   status_.dropped(dropped_.load());
+  status_.clock_steps(clock_steps_.load());
   writer_.write(status_);
   status_.header().seq(status_.header().seq() + 1);
 }

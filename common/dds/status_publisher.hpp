@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "argus/msg/systemPubSubTypes.h"
+#include "common/core/time.hpp"
 #include "common/dds/writer.hpp"
 
 namespace argus::dds {
@@ -29,6 +30,9 @@ class StatusPublisher {
   void add_out(uint64_t n = 1) { out_.fetch_add(n); }
   void add_input_error(uint64_t n = 1) { input_errors_.fetch_add(n); }
   void add_dropped(uint64_t n = 1) { dropped_.fetch_add(n); }
+  /// Flags a step of the wall clock under this service's REALTIME stamps: a warning in the
+  /// log, the `clock_steps` counter and the status text (published at once; state unchanged).
+  void report_clock_step(const time::ClockStep& step);
   [[nodiscard]] msg::ServiceState state() const;
 
  private:
@@ -43,7 +47,7 @@ class StatusPublisher {
   msg::ServiceStatus status_;  // guarded by mutex_
   bool changed_ = true;        // guarded by mutex_
   bool stop_ = false;          // guarded by mutex_
-  std::atomic<uint64_t> in_{0}, out_{0}, input_errors_{0}, dropped_{0};
+  std::atomic<uint64_t> in_{0}, out_{0}, input_errors_{0}, dropped_{0}, clock_steps_{0};
   std::thread thread_;
 };
 

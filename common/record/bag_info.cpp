@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -63,6 +64,21 @@ BagInfo bag_info(const std::string& path) {
   }
   std::sort(info.topics.begin(), info.topics.end(),
             [](const TopicInfo& a, const TopicInfo& b) { return a.topic < b.topic; });
+  if (meta != info.scan.metadata.end()) {
+    for (const auto& [key, value] : meta->second) {
+      if (key.rfind("clock_step.", 0) != 0) continue;
+      // "<log_ns> <step_ns>"; damaged or foreign values are left out.
+      RecordedClockStep c;
+      const char* end = value.data() + value.size();
+      const auto a = std::from_chars(value.data(), end, c.log_ns);
+      if (a.ec != std::errc() || a.ptr == end || *a.ptr != ' ') continue;
+      const auto b = std::from_chars(a.ptr + 1, end, c.step_ns);
+      if (b.ec != std::errc() || b.ptr != end) continue;
+      info.clock_steps.push_back(c);
+    }
+    std::sort(info.clock_steps.begin(), info.clock_steps.end(),
+              [](const RecordedClockStep& a, const RecordedClockStep& b) { return a.log_ns < b.log_ns; });
+  }
   return info;
 }
 
@@ -86,6 +102,19 @@ std::string format_bag_info(const BagInfo& info) {
   out << "state:       " << (s.complete ? (s.summary_crc_ok ? "complete, summary CRC ok" : "complete, SUMMARY CRC MISMATCH")
                                         : "INCOMPLETE (run `argus bag recover`)") << "\n";
   out << "duration:    " << info.duration_s() << " s\n";
+  if (!info.clock_steps.empty()) {
+    out << "clock:       the wall clock stepped";
+    const char* sep = " ";
+    for (const auto& c : info.clock_steps) {
+      const double at_s = c.log_ns >= static_cast<int64_t>(info.first_log_ns)
+                              ? static_cast<double>(c.log_ns - static_cast<int64_t>(info.first_log_ns)) * 1e-9
+                              : 0.0;
+      out << sep << (c.step_ns > 0 ? "ahead " : "back ") << std::setprecision(3)
+          << std::abs(static_cast<double>(c.step_ns) * 1e-9) << std::setprecision(2) << " s at " << at_s << " s";
+      sep = ", ";
+    }
+    out << " (log times do not step; REALTIME stamps jump with it)\n";
+  }
   out << "messages:    " << s.messages << " in " << s.chunks.size() << " chunks";
   for (const auto& [c, n] : compressions) out << " (" << n << " " << c << ")";
   if (s.bad_chunks > 0) out << ", " << s.bad_chunks << " DAMAGED chunks skipped";
@@ -127,6 +156,8 @@ nlohmann::ordered_json bag_info_json(const BagInfo& info) {
     j["topics"].push_back({{"topic", valid_utf8(t.topic)}, {"type", valid_utf8(t.type)}, {"messages", t.messages},
                            {"bytes", t.bytes}, {"rate_hz", t.rate_hz()}, {"lost", t.lost}});
   }
+  j["clock_steps"] = nlohmann::ordered_json::array();
+  for (const auto& c : info.clock_steps) j["clock_steps"].push_back({{"log_ns", c.log_ns}, {"step_ns", c.step_ns}});
   j["problems"] = nlohmann::ordered_json::array();
   for (const auto& p : info.scan.problems) j["problems"].push_back(valid_utf8(p));
   return j;

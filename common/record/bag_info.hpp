@@ -21,10 +21,17 @@ struct TopicInfo {
   [[nodiscard]] double rate_hz() const;
 };
 
+/// A step of the wall clock the recorder saw while it recorded (its metadata clock_step.<n>).
+struct RecordedClockStep {
+  int64_t log_ns = 0;   ///< log time of the step (log times themselves never step)
+  int64_t step_ns = 0;  ///< > 0 ahead, < 0 back: stamps of REALTIME data jump by this
+};
+
 struct BagInfo {
   std::string path;
   ScanReport scan;
   std::vector<TopicInfo> topics;  ///< by topic name
+  std::vector<RecordedClockStep> clock_steps;  ///< in log time order
   uint64_t first_log_ns = 0, last_log_ns = 0;
   [[nodiscard]] double duration_s() const;
 };

@@ -112,6 +112,7 @@ std::string format_summary(const std::string& binary, const RunSummary& s) {
   out << ", " << s.failed << " failed to decode";
   if (s.late > 0) out << ", " << s.late << " late";
   if (s.loops > 0) out << ", " << s.loops << " loops";
+  if (s.clock_steps > 0) out << ", " << s.clock_steps << " steps of the wall clock (stamps jump with them)";
   if (s.announced && s.loops == 0) {
     const int64_t seen = static_cast<int64_t>(s.published + s.failed);
     if (!s.ended_by_signal && seen < *s.announced) {
@@ -472,7 +473,12 @@ RunSummary CameraNode::run() {
         deadline = now;
       }
     }
-    const int64_t stamp = time::wall_clock_ns();
+    const time::WallClock::Reading now = wall_clock_.now();
+    if (now.step) {
+      ++s.clock_steps;
+      status_.report_clock_step(*now.step);
+    }
+    const int64_t stamp = now.stamp_ns;
     publish(formatted, encoding, stamp);
     // Ground truth of synthetic world scenes, with the frame's stamp (exact-stamp matching).
     (void)publish_truth(stamp, 0.0);

@@ -29,6 +29,7 @@ struct RunSummary {
   uint64_t failed = 0;          ///< frames that failed to decode or convert (skipped)
   uint64_t late = 0;            ///< frames published more than one period after their slot
   uint64_t loops = 0;           ///< times the source started again (--loop)
+  uint64_t clock_steps = 0;     ///< steps of the wall clock under the REALTIME stamps
   std::optional<int64_t> announced;  ///< frames the source announced, if it did
   bool ended_by_signal = false;
   double elapsed_s = 0;
@@ -113,6 +114,7 @@ class CameraNode {
   msg::Image image_msg_;      // reused every frame: the data buffer keeps its capacity
   msg::CameraInfo info_msg_;
   uint64_t seq_ = 0;
+  time::WallClock wall_clock_;  ///< REALTIME stamps, watched for steps
 };
 
 }  // namespace argus::camera

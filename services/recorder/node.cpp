@@ -46,6 +46,10 @@ std::string format_summary(const RecordSummary& s) {
         << std::right << std::setw(10) << t.stored << std::setw(8) << t.lost << "\n";
   }
   for (const auto& f : s.files) out << "  file: " << f << "\n";
+  if (s.clock_steps > 0) {
+    out << "  the wall clock stepped " << s.clock_steps << (s.clock_steps == 1 ? " time" : " times")
+        << " while recording: log times follow the monotonic clock, stamps jump with it (argus bag info)\n";
+  }
   if (!s.error.empty()) out << "  ERROR: " << s.error << "\n";
   return out.str();
 }
@@ -87,6 +91,7 @@ void RecorderNode::open_file() {
   wo.chunk_size = static_cast<size_t>(cfg_.chunk_size_kib()) * 1024;
   writer_ = std::make_unique<record::McapWriter>(path, wo);
   schema_ids_.clear();
+  file_steps_.clear();
   for (auto& [topic, sub] : subs_) sub.channel = -1;
   summary_.files.push_back(path);
   file_started_ = Clock::now();
@@ -99,6 +104,11 @@ void RecorderNode::close_file() {
   for (const auto& [topic, sub] : subs_) {
     counts["stored." + topic] = std::to_string(sub.summary.stored);
     counts["lost." + topic] = std::to_string(sub.reader->dropped() + sub.reader->lost());
+  }
+  counts["clock_steps"] = std::to_string(file_steps_.size());
+  for (size_t i = 0; i < file_steps_.size(); ++i) {
+    counts["clock_step." + std::to_string(i + 1)] =
+        std::to_string(file_steps_[i].first) + " " + std::to_string(file_steps_[i].second);
   }
   writer_->add_metadata("argus.recorder", counts);
   writer_->close();
@@ -151,7 +161,7 @@ size_t RecorderNode::drain() {
   dds::SampleMeta meta;
   for (auto& [topic, sub] : subs_) {
     while (sub.reader->take(sample, &meta)) {
-      const auto log_time = static_cast<uint64_t>(meta.reception_timestamp_ns);
+      const auto log_time = static_cast<uint64_t>(log_clock_.at(meta.taken_monotonic_ns));
       std::optional<int64_t> stamp;
       if (sub.idl) stamp = leading_stamp_ns(*sub.idl, sample.bytes);
       const auto publish_time = static_cast<uint64_t>(stamp.value_or(meta.source_timestamp_ns));
@@ -173,9 +183,15 @@ RecordSummary RecorderNode::run() {
   const auto discovery_period = std::chrono::nanoseconds(time::s_to_ns(cfg_.discovery_period_s()));
   const auto flush_period = std::chrono::nanoseconds(time::s_to_ns(cfg_.flush_period_s()));
   status_.set_state(msg::SERVICE_RUNNING, "recording");
+  (void)log_clock_.at(time::monotonic_ns());  // log time 0 of the recording: now
   try {
     for (;;) {
       const bool stopping = shutdown_.requested();
+      if (const time::WallClock::Reading r = wall_watch_.now(); r.step) {
+        file_steps_.emplace_back(log_clock_.at(time::monotonic_ns()), r.step->step_ns);
+        ++summary_.clock_steps;
+        status_.report_clock_step(*r.step);
+      }
       const auto now = Clock::now();
       if (!stopping && now - last_discovery >= discovery_period) {
         last_discovery = now;

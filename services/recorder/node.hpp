@@ -5,6 +5,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/app/shutdown.hpp"
 #include "common/dds/discovery.hpp"
@@ -13,6 +15,7 @@
 #include "common/idl/idl_types.hpp"
 #include "common/record/mcap_writer.hpp"
 #include "recorder.pb.h"
+#include "common/core/time.hpp"
 #include "common/core/topic_filter.hpp"
 
 namespace argus::recorder {
@@ -29,6 +32,7 @@ struct RecordSummary {
   std::vector<TopicSummary> topics;
   double elapsed_s = 0;
   uint64_t bytes_written = 0;
+  uint64_t clock_steps = 0;  ///< steps of the wall clock while recording (log times do not step)
   std::string error;   ///< set when writing failed (disk full ...)
 };
 
@@ -74,6 +78,13 @@ class RecorderNode {
   int part_ = 0;
   std::chrono::steady_clock::time_point file_started_{};
   RecordSummary summary_;
+  // Log times are the wall clock at the start plus monotonic time (they never step, so a
+  // replay paces and orders truly); steps of the wall clock are watched and written to the
+  // file's metadata (clock_step.<n>), where `argus bag info` shows them.
+  time::SteadyWallClock log_clock_;
+  time::WallClock wall_watch_;
+  std::vector<std::pair<int64_t, int64_t>> file_steps_;  // (log time, step) in this file
+
 };
 
 }  // namespace argus::recorder

@@ -27,6 +27,10 @@ std::string format_summary(const PlaySummary& s) {
   out << ", " << s.skipped << " skipped, " << s.failed << " failed\n";
   for (const auto& [topic, n] : s.per_topic) out << "  " << topic << ": " << n << "\n";
   if (s.step_reports > 0) out << "  lockstep: " << s.step_reports << " step reports\n";
+  if (s.time_steps_back > 0) {
+    out << "  the recorded time went back " << s.time_steps_back
+        << " times (a wall clock stepped while recording): playback went on from each step\n";
+  }
   for (const auto& p : s.problems) out << "  recording problem: " << p << "\n";
   if (!s.failure.empty()) out << "  STOPPED EARLY: " << s.failure << "\n";
   return out.str();
@@ -192,6 +196,12 @@ void ReplayNode::play_once(PlaySummary& s) {
     const PlaybackControl::Turn turn = control_.wait_turn(stop);
     if (!turn.go) return;
     if (!clock.started() || turn.was_waiting) clock.rebase(m.log_time_ns, time::monotonic_ns());
+    if (clock.rebase_if_stepped_back(m.log_time_ns, time::monotonic_ns())) {
+      if (s.time_steps_back++ == 0) {
+        ARGUS_WARN("the recorded time goes back here (a wall clock stepped while recording?): "
+                   "playback goes on from this message; further steps are counted");
+      }
+    }
     if (lockstep_) {
       if (auto why = lockstep_->wait_caught_up(stop); !why.empty()) {
         s.failure = why;

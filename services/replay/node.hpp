@@ -33,6 +33,7 @@ struct PlaySummary {
   std::map<std::string, uint64_t> per_topic;
   std::vector<std::string> problems;  ///< from the reader: damaged parts skipped
   uint64_t step_reports = 0;          ///< lockstep: StepDone reports received
+  uint64_t time_steps_back = 0;       ///< the recorded time went back > 1 s (clock rebased)
   std::string failure;                ///< why the replay stopped early (exit 1); empty if it did not
 };
 

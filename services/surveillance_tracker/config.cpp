@@ -37,6 +37,7 @@ SurveillanceParams params_of(const config::SurveillanceTrackerConfig& cfg) {
   p.tracker.delete_after_misses = static_cast<int>(t.delete_after_misses());
   p.tracker.suppress_fragment_births = t.suppress_fragment_births();
   p.tracker.fragment_margin_px = t.fragment_margin_px();
+  p.tracker.max_stamp_gap_s = t.max_stamp_gap_s();
 
   for (const auto& g : cfg.ground_points()) {
     p.ground.image_points_px.emplace_back(g.image_x_px(), g.image_y_px());

@@ -164,6 +164,9 @@ SurveillanceSummary SurveillanceNode::run() {
   s.tracks_confirmed = c.tracks_confirmed;
   s.dropped_frames = image_reader_.dropped() + image_reader_.lost();
   if (c.non_increasing_stamps > 0) ARGUS_WARN(c.non_increasing_stamps << " frames had a stamp not after the previous");
+  if (c.stamp_gaps > 0) {
+    ARGUS_WARN(c.stamp_gaps << " frames came more than tracker.max_stamp_gap_s after the previous (no prediction across)");
+  }
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, "stop signal");
   // Let reliable readers (the recorder) fetch the last outputs before the writers go away.

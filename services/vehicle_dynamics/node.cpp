@@ -24,7 +24,9 @@ std::string format_summary(const DynamicsSummary& s) {
   out.precision(2);
   out << "argus-dynamics: " << s.states << " states, " << s.simulated_s << " s simulated in "
       << s.elapsed_s << " s (" << (s.elapsed_s > 0 ? s.simulated_s / s.elapsed_s : 0.0)
-      << "x real time), " << s.head_states << " head states, " << s.commands << " commands applied, " << s.rejected << " rejected\n";
+      << "x real time), " << s.head_states << " head states, " << s.commands << " commands applied, " << s.rejected << " rejected";
+  if (s.clock_steps > 0) out << ", " << s.clock_steps << " steps of the wall clock (stamps jump with them)";
+  out << "\n";
   for (const auto& e : s.events) out << "  event: " << e << "\n";
   if (!s.failure.empty()) out << "  STOPPED EARLY: " << s.failure << "\n";
   return out.str();
@@ -201,10 +203,20 @@ DynamicsNode::DynamicsNode(const config::VehicleDynamicsConfig& cfg, uint32_t do
   status_.set_state(msg::SERVICE_READY, lockstep_ ? "lockstep clock master" : "real time");
 }
 
+int64_t DynamicsNode::stamp_now(int64_t sim_stamp_ns) {
+  if (lockstep_) return sim_stamp_ns;
+  const time::WallClock::Reading now = wall_clock_.now();
+  if (now.step) {
+    ++clock_steps_;
+    status_.report_clock_step(*now.step);
+  }
+  return now.stamp_ns;
+}
+
 bool DynamicsNode::publish_head_state() {
   if (!head_writer_) return true;
   to_msg(*sim_.head(), head_geometry_, head_msg_);
-  head_msg_.header().stamp_ns(lockstep_ ? sim_.stamp_ns() : time::wall_clock_ns());
+  head_msg_.header().stamp_ns(stamp_now(sim_.stamp_ns()));
   head_msg_.header().seq(head_seq_++);
   head_msg_.header().frame_id("world");
   head_msg_.step(static_cast<uint64_t>(sim_.step_index()));
@@ -217,7 +229,7 @@ bool DynamicsNode::publish_state() {
   if (sim_.quadrotor() == nullptr) return true;
   to_msg(*sim_.quadrotor(), state_msg_);
   // Lockstep: simulation time. Real time: the wall clock (DESIGN.md section 5).
-  state_msg_.header().stamp_ns(lockstep_ ? sim_.stamp_ns() : time::wall_clock_ns());
+  state_msg_.header().stamp_ns(stamp_now(sim_.stamp_ns()));
   state_msg_.header().seq(state_seq_++);
   state_msg_.header().frame_id("world");
   state_msg_.step(static_cast<uint64_t>(sim_.step_index()));
@@ -233,7 +245,7 @@ void DynamicsNode::publish_new_events(DynamicsSummary& s) {
     if (e.kind == EventKind::kTakeOff) took_off_ = true;
     if (e.kind == EventKind::kLanded && took_off_) landed_after_flight_ = true;
     msg::MissionEvent m;
-    m.header().stamp_ns(lockstep_ ? e.stamp_ns : time::wall_clock_ns());
+    m.header().stamp_ns(stamp_now(e.stamp_ns));
     m.header().seq(event_seq_++);
     m.header().frame_id("world");
     m.kind(e.kind == EventKind::kCollision ? msg::MISSION_COLLISION
@@ -446,6 +458,7 @@ DynamicsSummary DynamicsNode::run() {
     }
   }
   s.simulated_s = time::ns_to_s(sim_.stamp_ns());
+  s.clock_steps = clock_steps_;
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   (void)state_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   (void)event_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));

@@ -29,6 +29,7 @@ struct DynamicsSummary {
   uint64_t head_states = 0;     ///< HeadState messages published
   uint64_t commands = 0;        ///< NavCommands and HeadCommands applied
   uint64_t rejected = 0;        ///< commands refused (NaN, unknown mode)
+  uint64_t clock_steps = 0;     ///< real time: steps of the wall clock under the stamps
   double simulated_s = 0;
   double elapsed_s = 0;
   std::vector<std::string> events;  ///< "collision at 12.3 s: building 4 at (x, y, z)"
@@ -101,6 +102,11 @@ class DynamicsNode {
   std::vector<msg::HeadCommand> pending_head_;
   CommandOutcome apply_head_command(const msg::HeadCommand& in);
   void apply_due_head_commands(DynamicsSummary& s);
+  /// The stamp of a message of this step: simulation time in lockstep, else the wall clock
+  /// (a step of it is flagged once, in the summary and the status).
+  int64_t stamp_now(int64_t sim_stamp_ns);
+  time::WallClock wall_clock_;
+  uint64_t clock_steps_ = 0;
 };
 
 }  // namespace argus::dynamics

@@ -54,7 +54,11 @@ argus_add_gtest(NAME multi_host_integration_test SOURCES multi_host_test.cpp
 add_dependencies(multi_host_integration_test argus argus-camera argus-surveillance argus-record)
 
 # kill -9 inside the scenarios (issue 11): restart in real time, a clean end in lockstep.
-argus_add_gtest(NAME fault_integration_test SOURCES fault_test.cpp load_test.cpp
-  LIBS argus_test_support LABELS integration)
+# ... and steps of the wall clock in real time, made by libfaketime (Debian package libfaketime).
+argus_add_gtest(NAME fault_integration_test SOURCES fault_test.cpp load_test.cpp clock_step_test.cpp
+  LIBS argus_test_support argus_record LABELS integration)
+find_file(ARGUS_LIBFAKETIME libfaketimeMT.so.1
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/faketime /usr/lib/faketime NO_DEFAULT_PATH)
+target_compile_definitions(fault_integration_test PRIVATE ARGUS_LIBFAKETIME="${ARGUS_LIBFAKETIME}")
 add_dependencies(fault_integration_test argus argus-camera argus-surveillance argus-record argus-dynamics argus-nav
   argus-image-probe)

@@ -6,8 +6,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "common/launch/shm_files.hpp"
@@ -46,6 +48,15 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+std::string deployed_manifest(const std::string& scenario) {
+  const std::string dir = std::string(ARGUS_SOURCE_DIR) + "/deploy/" + scenario + "/";
+  std::ifstream in(dir + "launch.pbtxt");
+  if (!in) throw std::runtime_error("no manifest " + dir + "launch.pbtxt");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const std::regex config(R"re(config:\s*"([^"/][^"]*)")re");
+  return std::regex_replace(text, config, "config: \"" + dir + "$1\"");
+}
+
 std::string find_file(const std::string& dir, const std::string& filename) {
   std::error_code ec;
   for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
@@ -60,12 +71,13 @@ double report_value(const std::string& text, const std::string& name) {
   return std::stod(m[1]);
 }
 
-Scenario::Scenario(const std::string& manifest, const std::vector<std::string>& extra_args)
+Scenario::Scenario(const std::string& manifest, const std::vector<std::string>& extra_args,
+                   const std::map<std::string, std::string>& env)
     : extra_args_(extra_args), run_root_(temp_folders().make("argus_runs").string()) {
   std::vector<std::string> args{"launch", manifest, "--domain", domain_.str(), "--run-root",
                                 run_root_};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
-  launcher_ = std::make_unique<Process>(binary_path("argus"), args);
+  launcher_ = std::make_unique<Process>(binary_path("argus"), args, env);
 }
 
 Scenario::~Scenario() {

@@ -26,8 +26,10 @@ namespace argus::test {
 
 class Scenario {
  public:
-  /// Starts `argus launch manifest --domain <own> --run-root <temp>` plus `extra_args`.
-  explicit Scenario(const std::string& manifest, const std::vector<std::string>& extra_args = {});
+  /// Starts `argus launch manifest --domain <own> --run-root <temp>` plus `extra_args`, with
+  /// `env` added to the environment of the launcher (and so of every process it starts).
+  explicit Scenario(const std::string& manifest, const std::vector<std::string>& extra_args = {},
+                    const std::map<std::string, std::string>& env = {});
   ~Scenario();
 
   [[nodiscard]] uint32_t domain() const { return domain_.id(); }
@@ -86,6 +88,10 @@ class Scenario {
 
 /// Writes `text` to a fresh file in a temp folder removed at exit; returns its path.
 [[nodiscard]] std::string write_temp_file(const std::string& name, const std::string& text);
+
+/// The text of a deployed scenario's manifest (deploy/<scenario>/launch.pbtxt) with every
+/// `config: "file"` made absolute, for a test that edits it and writes it elsewhere.
+[[nodiscard]] std::string deployed_manifest(const std::string& scenario);
 
 /// The first file called `filename` under `dir`, searched recursively (a run folder's
 /// recording); "" if there is none.

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
 #include "common/core/checksum.hpp"
@@ -42,6 +43,57 @@ TEST(Time, ClocksAdvance) {
   const int64_t w0 = time::wall_clock_ns();
   EXPECT_GE(time::monotonic_ns(), m0);
   EXPECT_GT(w0, 1'600'000'000LL * time::kNsPerSec);  // after 2020: an epoch clock
+}
+
+TEST(ClockStepDetector, SeesStepsBothWaysAndNotSlewOrJitter) {
+  using time::kNsPerMs;
+  using time::kNsPerSec;
+  time::ClockStepDetector d;
+  const int64_t wall0 = 1'797'000'000 * kNsPerSec;
+  EXPECT_FALSE(d.update(wall0, 5 * kNsPerSec));  // the first reading only sets the offset
+  // 10 minutes of 30 Hz readings slewing at NTP's maximum 500 ppm, with 20 ms of jitter.
+  int64_t wall = wall0, mono = 5 * kNsPerSec;
+  for (int i = 0; i < 18000; ++i) {
+    mono += 33 * kNsPerMs;
+    wall += 33 * kNsPerMs + 33 * kNsPerMs / 2000 + ((i % 2) != 0 ? 20 : -20) * kNsPerMs;
+    ASSERT_FALSE(d.update(wall, mono)) << "reading " << i;
+  }
+  EXPECT_EQ(d.steps(), 0u);
+  // The wall clock goes back 30 s between two readings 33 ms apart.
+  mono += 33 * kNsPerMs;
+  wall += 33 * kNsPerMs - 30 * kNsPerSec;
+  auto step = d.update(wall, mono);
+  ASSERT_TRUE(step);
+  EXPECT_LT(std::abs(step->step_ns + 30 * kNsPerSec), 50 * kNsPerMs);
+  EXPECT_EQ(step->wall_ns, wall);
+  // The next readings are steady again, then it jumps an hour ahead.
+  mono += 33 * kNsPerMs;
+  wall += 33 * kNsPerMs;
+  EXPECT_FALSE(d.update(wall, mono));
+  mono += 33 * kNsPerMs;
+  wall += 33 * kNsPerMs + 3600 * kNsPerSec;
+  step = d.update(wall, mono);
+  ASSERT_TRUE(step);
+  EXPECT_EQ(step->step_ns, 3600 * kNsPerSec);
+  EXPECT_EQ(d.steps(), 2u);
+}
+
+TEST(ClockStepDetector, ToleranceIsTheBoundary) {
+  time::ClockStepDetector d(100);
+  (void)d.update(1000, 0);
+  EXPECT_FALSE(d.update(1100, 0));   // +100 ns: within
+  EXPECT_TRUE(d.update(1201, 0));    // +101 ns: a step
+  EXPECT_FALSE(d.update(1101, 0));   // -100 ns: within
+  EXPECT_TRUE(d.update(1000, 0));    // -101 ns: a step
+}
+
+TEST(SteadyWallClock, IsTheWallClockAtTheFirstReadingPlusMonotonicTime) {
+  time::SteadyWallClock c;
+  const int64_t mono = time::monotonic_ns();
+  const int64_t first = c.at(mono);
+  EXPECT_NEAR(static_cast<double>(first), static_cast<double>(time::wall_clock_ns()), 1e9);
+  EXPECT_EQ(c.at(mono + 5 * time::kNsPerSec) - first, 5 * time::kNsPerSec);
+  EXPECT_EQ(c.at(mono - 7) - first, -7);
 }
 
 TEST(Log, ParsesLevelNames) {

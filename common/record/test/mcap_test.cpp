@@ -7,6 +7,7 @@
 
 #include "common/core/error.hpp"
 #include "common/record/bag_diff.hpp"
+#include "common/record/bag_info.hpp"
 #include "common/record/mcap_reader.hpp"
 #include "common/record/mcap_writer.hpp"
 #include "tests/support/process.hpp"
@@ -218,6 +219,44 @@ TEST_F(McapTest, TheOfficialReaderReadsEveryFileWeWrite) {
   EXPECT_NE(out.find("\"streamMessages\":250,\"indexedMessages\":250,\"statisticsMessages\":250"),
             std::string::npos)
       << out;
+}
+
+TEST_F(McapTest, BagInfoCountsTopicsLossesAndTheRecordersClockSteps) {
+  const auto file = path("info.mcap");
+  {
+    McapWriter w(file, WriterOptions{});
+    const uint16_t a = w.add_channel(0, "topic/a", "cdr");
+    const uint16_t b = w.add_channel(0, "topic/b", "cdr");
+    const std::vector<uint8_t> data(10, 1);
+    // 11 messages on a over 1 s from log time 5 s, 2 on b.
+    for (uint32_t i = 0; i <= 10; ++i) w.write(a, i, 5'000'000'000ULL + i * 100'000'000ULL, 0, data);
+    w.write(b, 0, 5'200'000'000ULL, 0, data);
+    w.write(b, 1, 5'400'000'000ULL, 0, data);
+    w.add_metadata("argus.recorder", {{"lost.topic/a", "3"},
+                                      {"lost.topic/b", "x"},  // damaged: unknown
+                                      {"clock_steps", "3"},
+                                      {"clock_step.2", "5900000000 3600000000000"},
+                                      {"clock_step.1", "5500000000 -30000000000"},
+                                      {"clock_step.3", "5950000000 12 junk"}});  // damaged: left out
+    w.close();
+  }
+  const BagInfo info = bag_info(file);
+  ASSERT_EQ(info.topics.size(), 2u);
+  EXPECT_EQ(info.topics[0].messages, 11u);
+  EXPECT_EQ(info.topics[0].lost, 3);
+  EXPECT_NEAR(info.topics[0].rate_hz(), 10.0, 1e-9);
+  EXPECT_EQ(info.topics[1].lost, -1);
+  EXPECT_NEAR(info.duration_s(), 1.0, 1e-9);
+  ASSERT_EQ(info.clock_steps.size(), 2u);
+  EXPECT_EQ(info.clock_steps[0].log_ns, 5'500'000'000);
+  EXPECT_EQ(info.clock_steps[0].step_ns, -30'000'000'000);
+  EXPECT_EQ(info.clock_steps[1].step_ns, 3'600'000'000'000);
+  const std::string text = format_bag_info(info);
+  EXPECT_NE(text.find("the wall clock stepped back 30.000 s at 0.50 s, ahead 3600.000 s at 0.90 s"), std::string::npos)
+      << text;
+  const auto j = bag_info_json(info);
+  ASSERT_EQ(j["clock_steps"].size(), 2u);
+  EXPECT_EQ(j["clock_steps"][1]["step_ns"].get<int64_t>(), 3'600'000'000'000);
 }
 
 }  // namespace

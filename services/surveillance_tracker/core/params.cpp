@@ -55,6 +55,8 @@ void validate(const TrackerParams& t) {
   require(t.confirm_hits >= 1, "tracker.confirm_hits", "must be >= 1");
   require(t.tentative_max_misses >= 1, "tracker.tentative_max_misses", "must be >= 1");
   require(t.lost_after_misses >= 1, "tracker.lost_after_misses", "must be >= 1");
+  require(t.max_stamp_gap_s > 0.0 && std::isfinite(t.max_stamp_gap_s), "tracker.max_stamp_gap_s",
+          "must be finite and > 0");
   require(t.delete_after_misses >= t.lost_after_misses, "tracker.delete_after_misses",
           "must be >= tracker.lost_after_misses");
   require(t.fragment_margin_px >= 0.0 && std::isfinite(t.fragment_margin_px), "tracker.fragment_margin_px",

@@ -81,6 +81,9 @@ struct TrackerParams {
   bool suppress_fragment_births = true;
   /// [px, input] Margin by which a confirmed track's box is grown for that test.
   double fragment_margin_px = 4.0;
+  /// [s] dt beyond this is a gap, not motion: the filters predict nothing across it (a track
+  /// would otherwise be carried off by velocity x an hour when the wall clock steps ahead).
+  double max_stamp_gap_s = 2.0;
 };
 
 struct GroundParams {

@@ -104,11 +104,18 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
   if (last_stamp_ns_) {
     if (stamp_ns > *last_stamp_ns_) {
       dt_s = static_cast<double>(stamp_ns - *last_stamp_ns_) * 1e-9;
+      if (dt_s > params_.max_stamp_gap_s) {
+        ++counters.stamp_gaps;
+        dt_s = 0.0;
+      }
     } else {
       ++counters.non_increasing_stamps;
     }
   }
-  if (!last_stamp_ns_ || stamp_ns > *last_stamp_ns_) last_stamp_ns_ = stamp_ns;
+  // The reference follows every stamp, also one that went back: frames of one camera come in
+  // order, so a stamp that goes back is the clock (wall clock stepped back, a looped replay),
+  // and the next frame's dt is a frame period again instead of zero until the old time.
+  last_stamp_ns_ = stamp_ns;
 
   // Gated cost matrix: distance [px] from each track's predicted centroid to each blob's.
   const int n_tracks = static_cast<int>(slots_.size());

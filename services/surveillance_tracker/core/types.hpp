@@ -65,7 +65,8 @@ struct Counters {
   uint64_t frames = 0;
   uint64_t rejected_frames = 0;      ///< empty, wrong depth or channel count
   uint64_t size_changes = 0;         ///< the detector restarted on a new image size
-  uint64_t non_increasing_stamps = 0;  ///< dt <= 0: taken as 0 (no prediction)
+  uint64_t non_increasing_stamps = 0;  ///< dt <= 0: taken as 0 (no prediction), dt counts from it
+  uint64_t stamp_gaps = 0;           ///< dt > max_stamp_gap_s: taken as 0 (no prediction)
   uint64_t tracks_created = 0;
   uint64_t tracks_confirmed = 0;
   uint64_t tracks_deleted = 0;

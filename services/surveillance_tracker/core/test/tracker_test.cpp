@@ -152,6 +152,36 @@ TEST(Tracker, NonIncreasingStampIsCountedAndPredictsNothing) {
   EXPECT_NEAR(h.tracks[0].centroid_px.x(), 118.0, 0.5);
 }
 
+TEST(Tracker, AfterAStampThatWentBackTimeCountsFromIt) {
+  Harness h;
+  for (int k = 0; k < 10; ++k) h.step({blob(100 + 2.0 * k, 100)});
+  h.stamp -= 30LL * 1'000'000'000LL;  // the wall clock stepped back 30 s
+  h.step({blob(120, 100)});
+  EXPECT_EQ(h.counters.non_increasing_stamps, 1u);
+  // The next frame is one period later again: predicted and matched as before the step.
+  const auto& t = h.step({blob(122, 100)});
+  EXPECT_EQ(h.counters.non_increasing_stamps, 1u);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].misses, 0u);
+  EXPECT_NEAR(t[0].centroid_px.x(), 122.0, 0.5);
+}
+
+TEST(Tracker, AGapInTheStampsIsCountedAndPredictsNothingAcrossIt) {
+  Harness h;
+  for (int k = 0; k < 10; ++k) h.step({blob(100 + 2.0 * k, 100)});
+  // The wall clock steps an hour ahead: the coasting track is not carried 60 px/s x 3600 s.
+  h.stamp += 3600LL * 1'000'000'000LL;
+  h.step({});
+  EXPECT_EQ(h.counters.stamp_gaps, 1u);
+  EXPECT_EQ(h.counters.non_increasing_stamps, 0u);
+  ASSERT_EQ(h.tracks.size(), 1u);
+  EXPECT_NEAR(h.tracks[0].centroid_px.x(), 118.0, 0.5);
+  // And it is matched again on the next frame after the gap.
+  const auto& t = h.step({blob(122, 100)});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].misses, 0u);
+}
+
 TEST(Tracker, RejectsBadParams) {
   TrackerParams p = test_params();
   p.delete_after_misses = 1;  // below lost_after_misses
