@@ -100,6 +100,12 @@ INSTANTIATE_TEST_SUITE_P(Goals, UavMissionGoal,
 // few a loaded machine may drop), it takes off and takes the same decision at the narrow
 // street as in lockstep.
 TEST(UavMission, InRealTimeItFliesPacedByTheClockAndDecidesAsInLockstep) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // Measured under ASan (Debug): the camera renders 8.7 instead of 30 Hz and the navigator
+  // falls behind the vehicle; the closed loop itself is what this test checks, so it needs an
+  // uninstrumented build. Every lockstep mission test runs under the sanitizers.
+  GTEST_SKIP() << "real-time closed loop: needs the speed of an uninstrumented build";
+#endif
   Scenario s(kManifest, {"--arg", "dynamics=--set", "--arg", "dynamics=dds.time_mode=REALTIME", "--arg",
                          "dynamics=--set", "--arg", "dynamics=lockstep_services=[]", "--arg", "camera_uav=--set",
                          "--arg", "camera_uav=dds.time_mode=REALTIME", "--arg", "nav=--set", "--arg",
