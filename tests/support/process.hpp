@@ -48,6 +48,15 @@ class Process {
   int stdin_fd_ = -1;  // write end of the child's stdin
 };
 
+/// Instrumented builds (deploy/sanitize.sh) run every process several times slower (a lockstep
+/// mission under ASan, Debug: ~300 s instead of ~40 s); waits for a scenario to end scale by
+/// this. Waits that measure promptness (a crash noticed within 1.5 s) do not.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr int kSanitizerSlowdown = 3;
+#else
+inline constexpr int kSanitizerSlowdown = 1;
+#endif
+
 /// Path of an argus binary in the build tree ("argus-camera").
 [[nodiscard]] std::string binary_path(const std::string& name);
 

@@ -156,7 +156,7 @@ std::optional<int> Scenario::stop(int sig, std::chrono::milliseconds timeout) {
 }
 
 std::optional<int> Scenario::wait_exit(std::chrono::milliseconds timeout) {
-  const auto code = launcher_->wait(timeout);
+  const auto code = launcher_->wait(timeout * kSanitizerSlowdown);
   participant_.reset();
   return code;
 }

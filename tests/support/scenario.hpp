@@ -65,7 +65,7 @@ class Scenario {
   /// Drops the test's participant, then SIGTERM (or `sig`) to the launcher; its exit code,
   /// nullopt if it did not exit in time.
   std::optional<int> stop(int sig = 15, std::chrono::milliseconds timeout = std::chrono::seconds(30));
-  /// Waits for the launcher to end by itself.
+  /// Waits for the launcher to end by itself (kSanitizerSlowdown times longer in sanitizer builds).
   std::optional<int> wait_exit(std::chrono::milliseconds timeout);
   /// The launcher process (to kill it in tests of the launcher itself).
   [[nodiscard]] Process& launcher() { return *launcher_; }
