@@ -183,7 +183,7 @@ RecordSummary RecorderNode::run() {
   const auto discovery_period = std::chrono::nanoseconds(time::s_to_ns(cfg_.discovery_period_s()));
   const auto flush_period = std::chrono::nanoseconds(time::s_to_ns(cfg_.flush_period_s()));
   status_.set_state(msg::SERVICE_RUNNING, "recording");
-  (void)log_clock_.at(time::monotonic_ns());  // log time 0 of the recording: now
+  (void)log_clock_.at(time::monotonic_ns());  // anchors the log times to the wall clock now
   try {
     for (;;) {
       const bool stopping = shutdown_.requested();
