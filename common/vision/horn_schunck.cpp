@@ -24,7 +24,10 @@
 // v3 = AVX2+FMA, and baseline SSE2) and picked at load time, as it was when it was the fast
 // path; its clones' roundings define the result, and the fast kernels (horn_schunck_sweep.inc)
 // follow the clone the CPU picks.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: the clones' ifunc resolver is instrumented too and runs during
+// relocation, before the TSan runtime exists (every binary with it crashed at load); that
+// build keeps the baseline clone, and pick_kernel() follows it.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define ARGUS_HS_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define ARGUS_HS_CLONES
