@@ -59,6 +59,12 @@ void StatusPublisher::report_clock_step(const time::ClockStep& step) {
   cv_.notify_all();
 }
 
+int64_t StatusPublisher::wall_stamp(time::WallClock& clock) {
+  const time::WallClock::Reading now = clock.now();
+  if (now.step) report_clock_step(*now.step);
+  return now.stamp_ns;
+}
+
 msg::ServiceState StatusPublisher::state() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return status_.state();

@@ -33,6 +33,9 @@ class StatusPublisher {
   /// Flags a step of the wall clock under this service's REALTIME stamps: a warning in the
   /// log, the `clock_steps` counter and the status text (published at once; state unchanged).
   void report_clock_step(const time::ClockStep& step);
+  /// The stamp of REALTIME data: `clock` read, a step of it reported as above.
+  int64_t wall_stamp(time::WallClock& clock);
+  [[nodiscard]] uint64_t clock_steps() const { return clock_steps_.load(); }
   [[nodiscard]] msg::ServiceState state() const;
 
  private:

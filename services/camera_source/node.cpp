@@ -473,12 +473,7 @@ RunSummary CameraNode::run() {
         deadline = now;
       }
     }
-    const time::WallClock::Reading now = wall_clock_.now();
-    if (now.step) {
-      ++s.clock_steps;
-      status_.report_clock_step(*now.step);
-    }
-    const int64_t stamp = now.stamp_ns;
+    const int64_t stamp = status_.wall_stamp(wall_clock_);
     publish(formatted, encoding, stamp);
     // Ground truth of synthetic world scenes, with the frame's stamp (exact-stamp matching).
     (void)publish_truth(stamp, 0.0);
@@ -500,6 +495,7 @@ RunSummary CameraNode::run() {
     }
   }
   s.ended_by_signal = shutdown_.signal_number() != 0;
+  s.clock_steps = status_.clock_steps();
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, s.ended_by_signal ? "stop signal" : "end of stream");
   // Let reliable readers fetch the last frames before the writers go away.

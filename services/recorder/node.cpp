@@ -189,7 +189,6 @@ RecordSummary RecorderNode::run() {
       const bool stopping = shutdown_.requested();
       if (const time::WallClock::Reading r = wall_watch_.now(); r.step) {
         file_steps_.emplace_back(log_clock_.at(time::monotonic_ns()), r.step->step_ns);
-        ++summary_.clock_steps;
         status_.report_clock_step(*r.step);
       }
       const auto now = Clock::now();
@@ -230,6 +229,7 @@ RecordSummary RecorderNode::run() {
     summary_.topics.push_back(sub.summary);
   }
   summary_.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  summary_.clock_steps = status_.clock_steps();
   status_.set_state(msg::SERVICE_STOPPING, "recording finished");
   return summary_;
 }

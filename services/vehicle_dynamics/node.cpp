@@ -204,13 +204,7 @@ DynamicsNode::DynamicsNode(const config::VehicleDynamicsConfig& cfg, uint32_t do
 }
 
 int64_t DynamicsNode::stamp_now(int64_t sim_stamp_ns) {
-  if (lockstep_) return sim_stamp_ns;
-  const time::WallClock::Reading now = wall_clock_.now();
-  if (now.step) {
-    ++clock_steps_;
-    status_.report_clock_step(*now.step);
-  }
-  return now.stamp_ns;
+  return lockstep_ ? sim_stamp_ns : status_.wall_stamp(wall_clock_);
 }
 
 bool DynamicsNode::publish_head_state() {
@@ -458,7 +452,7 @@ DynamicsSummary DynamicsNode::run() {
     }
   }
   s.simulated_s = time::ns_to_s(sim_.stamp_ns());
-  s.clock_steps = clock_steps_;
+  s.clock_steps = status_.clock_steps();
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   (void)state_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   (void)event_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));

@@ -106,7 +106,6 @@ class DynamicsNode {
   /// (a step of it is flagged once, in the summary and the status).
   int64_t stamp_now(int64_t sim_stamp_ns);
   time::WallClock wall_clock_;
-  uint64_t clock_steps_ = 0;
 };
 
 }  // namespace argus::dynamics
