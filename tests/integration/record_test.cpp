@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/mount.h>
+#include <unistd.h>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -197,17 +201,33 @@ TEST(Record, KillNineThenRecoverKeepsEverythingButTheLastHalfSecond) {
   for (const auto& f : killed_shm) EXPECT_FALSE(fs::exists(f)) << f;
 }
 
+// A small tmpfs of its own, unmounted when the test ends (however it ends).
+class SmallTmpfs {
+ public:
+  SmallTmpfs(const std::string& dir, const std::string& size) : dir_(dir) {
+    fs::create_directories(dir_);
+    if (::mount("tmpfs", dir_.c_str(), "tmpfs", 0, ("size=" + size).c_str()) != 0)
+      throw std::runtime_error("mount tmpfs on " + dir_ + ": " + std::strerror(errno));
+  }
+  ~SmallTmpfs() { ::umount2(dir_.c_str(), MNT_DETACH); }
+  SmallTmpfs(const SmallTmpfs&) = delete;
+  SmallTmpfs& operator=(const SmallTmpfs&) = delete;
+
+ private:
+  std::string dir_;
+};
+
 TEST(Record, FileSystemFullGivesAClearErrorARecoverableFileAndExitOne) {
-  // "Disk full" without root: the file-size limit (RLIMIT_FSIZE, inherited by exec) makes the
-  // writes beyond 3 MB fail (EFBIG) exactly as a full disk fails them (ENOSPC): the same code
-  // path. SIGXFSZ is ignored (the shell's trap survives exec), as it would not be raised by a
-  // full disk.
+  // A real full disk: the recording goes to a 3 MB tmpfs. (A file-size limit, RLIMIT_FSIZE, fails
+  // the writes the same way but also applies to Fast DDS' shared-memory segments in /dev/shm: the
+  // recorder then failed to size them and left their empty files behind.)
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting the small tmpfs needs root (CI runs as root)";
   DomainLease domain;
   const std::string topic = unique_name("full") + "/image";
   const std::string dir = temp_dir();
-  const std::string file = dir + "/full.mcap";
-  Process rec("/bin/sh", {"-c", "trap '' XFSZ; exec /usr/bin/prlimit --fsize=3000000 -- \"$0\" \"$@\"",
-                          binary_path("argus-record"), "--domain", domain.str(), "-o", file, "--topics", topic});
+  const SmallTmpfs disk(dir + "/disk", "3m");
+  const std::string file = dir + "/disk/full.mcap";
+  Process rec(binary_path("argus-record"), {"--domain", domain.str(), "-o", file, "--topics", topic});
   ASSERT_TRUE(eventually([&] { return rec.err().find("recording to") != std::string::npos; }, 20s)) << rec.err();
   Process camera(binary_path("argus-camera"),
                  {"--domain", domain.str(), "--topic", topic, "--rate", "30", "--frames", "150", "--set",
@@ -232,7 +252,7 @@ TEST(Record, FileSystemFullGivesAClearErrorARecoverableFileAndExitOne) {
   const auto images = recorded_images(fixed, topic, &report);
   EXPECT_TRUE(report.complete);
   EXPECT_GE(images.size(), 5u) << "complete chunks before the limit are kept";
-  EXPECT_LE(fs::file_size(file), 3000000u);
+  EXPECT_LE(fs::file_size(file), 3u << 20);
   for (size_t i = 1; i < images.size(); ++i) EXPECT_GT(images[i].seq, images[i - 1].seq);
 }
 
