@@ -54,6 +54,16 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL 3 REQUIRED)  # DDS Security keystore checks (common/dds/security)
 
+# ThreadSanitizer build: every executable runs OpenCV serially (no TBB workers, whose hand-over
+# TSan cannot see); why in tests/sanitizer/opencv_serial.cpp.
+if(ARGUS_SANITIZE MATCHES "thread")
+  add_library(argus_tsan_opencv_serial OBJECT tests/sanitizer/opencv_serial.cpp)
+  target_include_directories(argus_tsan_opencv_serial SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(argus_tsan_opencv_serial PUBLIC opencv_core)
+  set(is_exe "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+  link_libraries("$<${is_exe}:$<TARGET_OBJECTS:argus_tsan_opencv_serial>>" "$<${is_exe}:opencv_core>")
+endif()
+
 if(ARGUS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
