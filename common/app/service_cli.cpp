@@ -24,6 +24,7 @@ ServiceCli::ServiceCli(std::string binary, std::string summary)
   app_.footer(
       "Exit codes: 0 done, 1 runtime failure, 2 bad usage or config.\n"
       "Environment: ARGUS_DOMAIN (DDS domain), ARGUS_DDS_PROFILES (XML profile file),\n"
+      "ARGUS_DDS_PARTICIPANT (participant profile in it, e.g. argus_participant_udp),\n"
       "ARGUS_SECURITY_KEYSTORE (DDS Security keystore, deploy/security/make_keystore.sh),\n"
       "ARGUS_SECURITY_IDENTITY (identity in it; default the service name),\n"
       "ARGUS_LOG_LEVEL (debug|info|warn|error).");

@@ -117,6 +117,14 @@ std::string resolve_profiles_file(const std::string& configured) {
   return (fs::path(paths::share_dir()) / "profiles" / "argus_default.xml").string();
 }
 
+std::string resolve_participant_profile(const std::string& configured) {
+  if (!configured.empty()) return configured;
+  if (const char* env = std::getenv("ARGUS_DDS_PARTICIPANT"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return qos::kParticipant;
+}
+
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
   const std::string profiles = resolve_profiles_file(options.profiles_file);
   set_fastdds_log_verbosity();
@@ -125,10 +133,10 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   fdds::DomainParticipantQos qos;
   if (argus_profile_) {
     load_profiles_once(profiles);
-    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw usage_error("DDS profile file '" + profiles + "' has no participant profile '" +
-                        options.participant_profile + "'");
+    const std::string participant = resolve_participant_profile(options.participant_profile);
+    if (factory->get_participant_qos_from_profile(participant, qos) != ReturnCode_t::RETCODE_OK) {
+      throw usage_error("DDS profile file '" + profiles + "' has no participant profile '" + participant +
+                        "' (set by dds.participant_profile or ARGUS_DDS_PARTICIPANT)");
     }
   } else {
     qos = factory->get_default_participant_qos();

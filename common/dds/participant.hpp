@@ -31,8 +31,9 @@ struct ParticipantOptions {
   std::string profiles_file;
   /// Participant name seen in discovery (the service instance name).
   std::string name = "argus";
-  /// Participant profile of the XML (qos::kParticipant, or qos::kParticipantUdp).
-  std::string participant_profile = "argus_participant";
+  /// Participant profile of the XML; empty = ARGUS_DDS_PARTICIPANT, else qos::kParticipant
+  /// (loopback UDP + shared memory). qos::kParticipantUdp: loopback UDP only.
+  std::string participant_profile;
   /// Discovery callbacks (e.g. a DiscoveryMonitor), installed at creation with
   /// StatusMask::none() so that readers keep their data callbacks. Must outlive the participant.
   fdds::DomainParticipantListener* listener = nullptr;
@@ -49,6 +50,9 @@ struct ParticipantOptions {
 
 /// The profile file resolve would load for `configured` (see ParticipantOptions).
 [[nodiscard]] std::string resolve_profiles_file(const std::string& configured);
+
+/// The participant profile for `configured` (see ParticipantOptions::participant_profile).
+[[nodiscard]] std::string resolve_participant_profile(const std::string& configured);
 
 class Participant {
  public:

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <thread>
@@ -31,7 +32,13 @@ constexpr int64_t kSec = 1'000'000'000;
 class SteppedWallClock {
  public:
   SteppedWallClock() : file_(write_temp_file("faketime_offset", "+0\n")) {}
-  void set_offset(const std::string& offset) { std::ofstream(file_) << offset << "\n"; }
+  // Replaced in one step (write aside, rename): rewritten in place, a process could read the
+  // file between truncation and write, take the empty offset for 0 and see two extra steps.
+  void set_offset(const std::string& offset) {
+    const std::string next = file_ + ".next";
+    std::ofstream(next) << offset << "\n";
+    std::filesystem::rename(next, file_);
+  }
   [[nodiscard]] std::map<std::string, std::string> env() const {
     std::string asan = std::getenv("ASAN_OPTIONS") != nullptr ? std::getenv("ASAN_OPTIONS") : "";
     // A preloaded library comes before the sanitizer runtime in a sanitizer build: allowed.
@@ -51,9 +58,15 @@ TEST(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
   ASSERT_TRUE(std::string(ARGUS_LIBFAKETIME).find("NOTFOUND") == std::string::npos)
       << "libfaketime is missing: deploy/setup.sh installs it (Debian package libfaketime)";
   SteppedWallClock clock;
+  // The deployment README recommends for hosts whose clock may step: no Fast DDS shared-memory
+  // transport (its interprocess locks time out on the wall clock; a step ahead while one waits
+  // aborts the process, a step back stalls delivery: measured here with the default profile in
+  // 3 of 11 runs, against 0 of 8 with this one). Data-sharing stays on.
+  auto env = clock.env();
+  env["ARGUS_DDS_PARTICIPANT"] = "argus_participant_udp";
   constexpr int kFrames = 200;  // 20 s at the scenario's 10 Hz
   Scenario s(write_temp_file("launch.pbtxt", deployed_manifest("surveillance_vtest")),
-             {"--arg", "camera_vtest=--frames=" + std::to_string(kFrames)}, clock.env());
+             {"--arg", "camera_vtest=--frames=" + std::to_string(kFrames)}, env);
   ASSERT_TRUE(s.wait_ready(60s)) << s.output();
   std::this_thread::sleep_for(5s);
   clock.set_offset("-30");  // back 30 s

@@ -63,5 +63,39 @@ TEST(ProfilesFile, MissingFileIsAUsageErrorNamingIt) {
   }
 }
 
+// ARGUS_DDS_PARTICIPANT is process-global too: set and restored around each use.
+class ParticipantProfileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const char* v = std::getenv("ARGUS_DDS_PARTICIPANT")) saved_ = v;
+    ::unsetenv("ARGUS_DDS_PARTICIPANT");
+  }
+  void TearDown() override {
+    if (saved_.empty()) ::unsetenv("ARGUS_DDS_PARTICIPANT");
+    else ::setenv("ARGUS_DDS_PARTICIPANT", saved_.c_str(), 1);
+  }
+  std::string saved_;
+};
+
+TEST_F(ParticipantProfileTest, ConfigThenEnvironmentThenTheSharedMemoryDefault) {
+  EXPECT_EQ(resolve_participant_profile(""), "argus_participant");
+  ::setenv("ARGUS_DDS_PARTICIPANT", "argus_participant_udp", 1);
+  EXPECT_EQ(resolve_participant_profile(""), "argus_participant_udp");
+  EXPECT_EQ(resolve_participant_profile("argus_participant"), "argus_participant") << "the config wins";
+}
+
+TEST_F(ParticipantProfileTest, AnUnknownProfileFromTheEnvironmentIsAUsageErrorNamingIt) {
+  ::setenv("ARGUS_DDS_PARTICIPANT", "argus_participant_tcp", 1);
+  try {
+    Participant p(ParticipantOptions{});
+    FAIL() << "participant created with a profile the file does not have";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kUsage);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("argus_participant_tcp"), std::string::npos) << what;
+    EXPECT_NE(what.find("ARGUS_DDS_PARTICIPANT"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace argus::dds
