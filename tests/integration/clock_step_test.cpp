@@ -60,8 +60,8 @@ TEST(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
   SteppedWallClock clock;
   // The deployment README recommends for hosts whose clock may step: no Fast DDS shared-memory
   // transport (its interprocess locks time out on the wall clock; a step ahead while one waits
-  // aborts the process, a step back stalls delivery: measured here with the default profile in
-  // 3 of 11 runs, against 0 of 8 with this one). Data-sharing stays on.
+  // aborts the process, a step back stalls delivery: 3 of about 14 runs of this test failed with
+  // the default participant, 0 of 12 with this one). Data-sharing stays on.
   auto env = clock.env();
   env["ARGUS_DDS_PARTICIPANT"] = "argus_participant_udp";
   constexpr int kFrames = 200;  // 20 s at the scenario's 10 Hz
