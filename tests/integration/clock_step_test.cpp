@@ -147,5 +147,36 @@ TEST(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
               kFrames, log_s, static_cast<double>(longest_log_gap) * 1e-9);
 }
 
+// argus-dynamics in real time (its own process, no peers): it paces on the monotonic clock, so
+// the steps neither stop nor hurry the simulation; it flags each, and its states' stamps jump.
+TEST(ClockSteps, RealTimeDynamicsKeepsItsPaceAndFlagsTheSteps) {
+  ASSERT_TRUE(std::string(ARGUS_LIBFAKETIME).find("NOTFOUND") == std::string::npos)
+      << "libfaketime is missing: deploy/setup.sh installs it (Debian package libfaketime)";
+  SteppedWallClock clock;
+  DomainLease domain;
+  Process dyn(binary_path("argus-dynamics"),
+              {"--config", std::string(ARGUS_SOURCE_DIR) + "/deploy/uav_mission/dynamics.pbtxt", "--domain",
+               domain.str(), "--set", "dds.time_mode=REALTIME", "--set", "lockstep_services=[]", "--set",
+               "wait_for_subscribers=0", "--set", "duration_s=12"},
+              clock.env());
+  ASSERT_TRUE(eventually([&] { return dyn.err().find("take-off") != std::string::npos; }, 30s)) << dyn.err();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(4s);
+  clock.set_offset("-30");
+  std::this_thread::sleep_for(4s);
+  clock.set_offset("+3570");
+  ASSERT_EQ(dyn.wait(60s), 0) << dyn.err();
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string err = dyn.err(), out = dyn.out();
+  EXPECT_NE(err.find("the wall clock stepped back 30.0"), std::string::npos) << err;
+  EXPECT_NE(err.find("the wall clock stepped ahead 3600.0"), std::string::npos) << err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(([0-9.]+) s simulated in ([0-9.]+) s .*, (\d+) steps of the wall clock)")))
+      << out;
+  EXPECT_EQ(std::stoi(m[3]), 2) << out;
+  EXPECT_NEAR(std::stod(m[2]), 12.0, 1.5) << "paced by the monotonic clock: 12 s simulated in about 12 s\n" << out;
+  EXPECT_LT(took_s, 14.0) << out;
+}
+
 }  // namespace
 }  // namespace argus::test
