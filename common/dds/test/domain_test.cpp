@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <optional>
+#include <string>
 
 #include "common/core/error.hpp"
 #include "common/dds/participant.hpp"
@@ -8,18 +10,27 @@
 namespace argus::dds {
 namespace {
 
-// ARGUS_DOMAIN is process-global: each test sets and restores it.
-class DomainTest : public ::testing::Test {
+// The environment is process-global: a test of one variable unsets it first and restores it.
+class EnvVarTest : public ::testing::Test {
  protected:
+  explicit EnvVarTest(const char* name) : name_(name) {}
   void SetUp() override {
-    if (const char* v = std::getenv("ARGUS_DOMAIN")) saved_ = v;
-    ::unsetenv("ARGUS_DOMAIN");
+    if (const char* v = std::getenv(name_)) saved_ = v;
+    ::unsetenv(name_);
   }
   void TearDown() override {
-    if (saved_.empty()) ::unsetenv("ARGUS_DOMAIN");
-    else ::setenv("ARGUS_DOMAIN", saved_.c_str(), 1);
+    if (saved_) ::setenv(name_, saved_->c_str(), 1);
+    else ::unsetenv(name_);
   }
-  std::string saved_;
+
+ private:
+  const char* name_;
+  std::optional<std::string> saved_;
+};
+
+class DomainTest : public EnvVarTest {
+ protected:
+  DomainTest() : EnvVarTest("ARGUS_DOMAIN") {}
 };
 
 TEST_F(DomainTest, ConfigValueWhenNothingElse) { EXPECT_EQ(resolve_domain(std::nullopt, 7), 7u); }
@@ -63,18 +74,9 @@ TEST(ProfilesFile, MissingFileIsAUsageErrorNamingIt) {
   }
 }
 
-// ARGUS_DDS_PARTICIPANT is process-global too: set and restored around each use.
-class ParticipantProfileTest : public ::testing::Test {
+class ParticipantProfileTest : public EnvVarTest {
  protected:
-  void SetUp() override {
-    if (const char* v = std::getenv("ARGUS_DDS_PARTICIPANT")) saved_ = v;
-    ::unsetenv("ARGUS_DDS_PARTICIPANT");
-  }
-  void TearDown() override {
-    if (saved_.empty()) ::unsetenv("ARGUS_DDS_PARTICIPANT");
-    else ::setenv("ARGUS_DDS_PARTICIPANT", saved_.c_str(), 1);
-  }
-  std::string saved_;
+  ParticipantProfileTest() : EnvVarTest("ARGUS_DDS_PARTICIPANT") {}
 };
 
 TEST_F(ParticipantProfileTest, ConfigThenEnvironmentThenTheSharedMemoryDefault) {
