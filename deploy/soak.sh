@@ -28,7 +28,7 @@ run_root="${RUN_ROOT:-/tmp/argus-soak}"
 mkdir -p "$run_root"
 out="$(mktemp -d)"
 launcher=""
-trap '[ -n "$launcher" ] && kill -INT "$launcher" 2> /dev/null; rm -rf "$out"' EXIT
+trap '{ [ -n "$launcher" ] && kill -INT "$launcher" 2> /dev/null; } || true; rm -rf "$out"' EXIT
 
 "$build/bin/argus" launch "$manifest" --run-root "$run_root" "$@" > "$out/launch.log" 2>&1 &
 launcher=$!
