@@ -54,9 +54,16 @@ class SteppedWallClock {
   std::string file_;
 };
 
-TEST(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
-  ASSERT_TRUE(std::string(ARGUS_LIBFAKETIME).find("NOTFOUND") == std::string::npos)
-      << "libfaketime is missing: deploy/setup.sh installs it (Debian package libfaketime)";
+// Every test here needs libfaketime.
+class ClockSteps : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(std::string(ARGUS_LIBFAKETIME).find("NOTFOUND") == std::string::npos)
+        << "libfaketime is missing: deploy/setup.sh installs it (Debian package libfaketime)";
+  }
+};
+
+TEST_F(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
   SteppedWallClock clock;
   // The deployment README recommends for hosts whose clock may step: no Fast DDS shared-memory
   // transport (its interprocess locks time out on the wall clock; a step ahead while one waits
@@ -149,9 +156,7 @@ TEST(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
 
 // argus-dynamics in real time (its own process, no peers): it paces on the monotonic clock, so
 // the steps neither stop nor hurry the simulation; it flags each, and its states' stamps jump.
-TEST(ClockSteps, RealTimeDynamicsKeepsItsPaceAndFlagsTheSteps) {
-  ASSERT_TRUE(std::string(ARGUS_LIBFAKETIME).find("NOTFOUND") == std::string::npos)
-      << "libfaketime is missing: deploy/setup.sh installs it (Debian package libfaketime)";
+TEST_F(ClockSteps, RealTimeDynamicsKeepsItsPaceAndFlagsTheSteps) {
   SteppedWallClock clock;
   DomainLease domain;
   Process dyn(binary_path("argus-dynamics"),
