@@ -9,10 +9,9 @@
 // frame, the recording on B is complete with every image and a track list per frame, nothing
 // counted lost, and the image bytes really crossed the veth.
 //
-// The discovery-server variant is DISABLED (a known limit): by hand, camera and image probes in
-// the two namespaces found each other through `fast-discovery-server` in 9 of 11 runs (the
-// misses at random domains); in this test's sequence the camera never sees its two
-// subscribers (3 of 3 runs). Not understood yet; run it with --gtest_also_run_disabled_tests.
+// The discovery-server variant was disabled when it was written (the camera never saw its two
+// subscribers, 3 of 3 runs); re-measured later it passed 12 of 12 runs, all with both cores
+// busy with another test suite, and runs again. The cause of the early misses was not found.
 
 #include <gtest/gtest.h>
 
@@ -100,7 +99,7 @@ void run_across_hosts(bool discovery_server) {
 
 TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherWithMulticastDiscovery) { run_across_hosts(false); }
 
-TEST(MultiHost, DISABLED_CameraOnOneHostFeedsTrackerAndRecorderOnAnotherThroughADiscoveryServer) { run_across_hosts(true); }
+TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherThroughADiscoveryServer) { run_across_hosts(true); }
 
 }  // namespace
 }  // namespace argus::test
