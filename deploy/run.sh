@@ -49,6 +49,9 @@ case "$cmd" in
       export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/sanitizer/lsan.supp}"
       export TSAN_OPTIONS="${TSAN_OPTIONS:-suppressions=$root/tests/sanitizer/tsan.supp:second_deadlock_stack=1:history_size=4}"
       timeout=900  # instrumented processes are several times slower
+      # Under TSan a lockstep mission (every service instrumented) took 450 s alone and passed
+      # 900 s with two at once on two cores.
+      case "$ARGUS_SANITIZE" in *thread*) timeout=1800 ;; esac
     fi
     # The official MCAP reader for the recording tests (versions pinned in package-lock.json).
     if [ ! -d "$root/tests/mcap_check/node_modules/@mcap/core" ]; then

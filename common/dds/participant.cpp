@@ -295,7 +295,8 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic,
                        fdds::TypeSupport type, const std::string& profile)
     : participant_(participant), topic_name_(topic), type_(std::move(type)), profile_(profile) {}
 
-void ReaderBase::start() {
+void ReaderBase::start(DrainFn drain) {
+  drain_ = drain;
   fdds::Topic* t = participant_.topic(topic_name_, type_);
   reader_ = participant_.subscriber()->create_datareader(t, participant_.reader_qos(profile_),
                                                          &listener_);

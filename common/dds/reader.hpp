@@ -54,13 +54,17 @@ class ReaderBase {
  protected:
   ReaderBase(Participant& participant, const std::string& topic, fdds::TypeSupport type,
              const std::string& profile);
+  /// Takes every available sample; called on the listener thread.
+  using DrainFn = void (*)(ReaderBase* self, fdds::DataReader* reader);
   /// Creates the DataReader; called by the derived constructor once its queue exists, so that
-  /// no callback can reach a half-built object.
-  void start();
+  /// no callback can reach a half-built object. The listener calls `drain` directly, not a
+  /// virtual function: a class derived from Reader (RawReader) rewrites the object's vtable
+  /// pointer in its constructor and destructor, while callbacks may already (or still) run on
+  /// the DDS thread; a virtual call would read that pointer meanwhile (a data race, found by
+  /// TSan in the launcher's first-sample readers).
+  void start(DrainFn drain);
   /// Stops callbacks and deletes the DataReader; the derived destructor calls it first.
   void stop();
-  /// Takes every available sample through take_one(); called on the listener thread.
-  virtual void drain(fdds::DataReader* reader) = 0;
 
   std::atomic<uint64_t> received_{0};
   std::atomic<uint64_t> dropped_{0};
@@ -69,7 +73,7 @@ class ReaderBase {
   class Listener : public fdds::DataReaderListener {
    public:
     explicit Listener(ReaderBase* owner) : owner_(owner) {}
-    void on_data_available(fdds::DataReader* reader) override { owner_->drain(reader); }
+    void on_data_available(fdds::DataReader* reader) override { owner_->drain_(owner_, reader); }
     void on_subscription_matched(fdds::DataReader*,
                                  const fdds::SubscriptionMatchedStatus& status) override;
     void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override;
@@ -83,6 +87,7 @@ class ReaderBase {
   fdds::TypeSupport type_;
   std::string profile_;
   Listener listener_{this};
+  DrainFn drain_ = nullptr;  // set before the DataReader exists
   fdds::DataReader* reader_ = nullptr;
   mutable std::mutex match_mutex_;
   mutable std::condition_variable matched_cv_;
@@ -105,7 +110,7 @@ class Reader : public ReaderBase {
          const std::string& profile, ReaderOptions options = {})
       : ReaderBase(participant, topic, std::move(type), profile), options_(options) {
     if (options_.queue_capacity == 0) options_.queue_capacity = 1;
-    start();
+    start([](ReaderBase* self, fdds::DataReader* reader) { static_cast<Reader*>(self)->drain(reader); });
   }
   ~Reader() override { stop(); }
 
@@ -132,8 +137,8 @@ class Reader : public ReaderBase {
     return ready_.size();
   }
 
- protected:
-  void drain(fdds::DataReader* reader) override {
+ private:
+  void drain(fdds::DataReader* reader) {
     for (;;) {
       std::unique_ptr<Message> buffer;
       {
@@ -172,7 +177,6 @@ class Reader : public ReaderBase {
     }
   }
 
- private:
   struct Slot {
     std::unique_ptr<Message> message;
     SampleMeta meta;

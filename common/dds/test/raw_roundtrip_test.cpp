@@ -6,6 +6,9 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <atomic>
+#include <thread>
+
 #include "argus/msg/sensorPubSubTypes.h"
 #include "common/core/error.hpp"
 #include "common/dds/qos_profiles.hpp"
@@ -101,6 +104,36 @@ TEST_F(RawRoundTrip, ReaderQueueDropsOldestAndCountsIt) {
   EXPECT_EQ(m.header().seq(), 4u);
   EXPECT_EQ(reader.dropped(), 3u);
   EXPECT_FALSE(reader.take(m));
+}
+
+// The listener may run while a reader is being built or torn down: a transient-local stream
+// delivers its history at once, and in one process Fast DDS calls the listener on the writing
+// thread. RawReader derives from Reader, so during its construction and destruction the
+// object's vtable pointer changes; the listener must not go through it (TSan found that race
+// in the launcher's first-sample readers). Under TSan this test shows the race; in every build
+// each reader of the twenty must get samples while the writer keeps publishing.
+TEST_F(RawRoundTrip, ReadersMadeAndDroppedWhileAStreamFlowsEachTakeSamples) {
+  Participant pub(options(domain_, "pub"));
+  Participant sub(options(domain_, "sub"));
+  Writer<msg::ImagePubSubType> writer(pub, topic_, qos::kImageStream);
+  std::atomic<bool> stop{false};
+  std::thread publisher([&] {
+    for (uint64_t i = 0; !stop.load(); ++i) {
+      (void)writer.write(test::make_image(16, 16, i));
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  int with_samples = 0;
+  for (int r = 0; r < 20; ++r) {
+    RawReader reader(sub, topic_, argus::type_names::kImage, qos::kImageStream);
+    if (argus::test::eventually([&] { return reader.received() >= 3; }, 5s)) ++with_samples;
+    RawSample sample;
+    EXPECT_TRUE(reader.take(sample)) << "reader " << r;
+    EXPECT_FALSE(sample.bytes.empty()) << "reader " << r;
+  }
+  stop = true;
+  publisher.join();
+  EXPECT_EQ(with_samples, 20);
 }
 
 TEST_F(RawRoundTrip, RawAndTypedEndpointsOfOneTypeNeedSeparateParticipants) {
