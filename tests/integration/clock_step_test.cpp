@@ -173,8 +173,10 @@ TEST_F(ClockSteps, RealTimeDynamicsKeepsItsPaceAndFlagsTheSteps) {
   ASSERT_EQ(dyn.wait(60s), 0) << dyn.err();
   const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string err = dyn.err(), out = dyn.out();
-  EXPECT_NE(err.find("the wall clock stepped back 30.0"), std::string::npos) << err;
-  EXPECT_NE(err.find("the wall clock stepped ahead 3600.0"), std::string::npos) << err;
+  // Measured as wall minus monotonic time between two looks: a few ms off when the process is
+  // slow (3599.993 under TSan), as in the scenario test above.
+  EXPECT_TRUE(std::regex_search(err, std::regex(R"(the wall clock stepped back (29\.9|30\.0)\d* s)"))) << err;
+  EXPECT_TRUE(std::regex_search(err, std::regex(R"(the wall clock stepped ahead 3(599\.9|600\.0)\d* s)"))) << err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(([0-9.]+) s simulated in ([0-9.]+) s .*, (\d+) steps of the wall clock)")))
       << out;
