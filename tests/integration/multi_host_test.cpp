@@ -11,7 +11,7 @@
 //
 // The discovery-server variant is DISABLED (a known limit, not understood): the camera never
 // sees its two subscribers in some runs. Measured: 3 of 3 runs failed when it was written; later
-// 12 of 12 passed (plain build, both cores busy), then 2 of 2 failed under TSan, while the same
+// 12 of 12 passed (plain build, both cores busy), then 4 of 7 failed under TSan, while the same
 // processes with the same arguments started by a shell script under TSan found each other in
 // 6 of 6 runs. Run it with --gtest_also_run_disabled_tests.
 
