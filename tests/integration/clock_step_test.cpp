@@ -26,6 +26,11 @@ namespace {
 
 using namespace std::chrono_literals;
 constexpr int64_t kSec = 1'000'000'000;
+// The sizes of the two steps the tests make (-30 s, then +3600 s) as the services print them.
+// A step is measured as wall minus monotonic time between two looks: a few ms off when the
+// process is slow (3599.993 under TSan).
+const std::string kBack30 = R"(back (29\.9|30\.0)\d* s)";
+const std::string kAhead3600 = R"(ahead 3(599\.9|600\.0)\d* s)";
 
 // The wall clock of every process reads the real one plus the offset in this file (libfaketime
 // re-reads it at most once a second).
@@ -87,9 +92,9 @@ TEST_F(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
 
   // Flagged by the clock source and by the recorder, with the size of each step.
   for (const std::string who : {"camera_vtest", "recorder"}) {
-    EXPECT_TRUE(std::regex_search(out, std::regex(who + R"(.*the wall clock stepped back (29\.9|30\.0)\d* s \(step 1\))")))
+    EXPECT_TRUE(std::regex_search(out, std::regex(who + ".*the wall clock stepped " + kBack30 + R"( \(step 1\))")))
         << who << "\n" << out;
-    EXPECT_TRUE(std::regex_search(out, std::regex(who + R"(.*the wall clock stepped ahead 3(599\.9|600\.0)\d* s \(step 2\))")))
+    EXPECT_TRUE(std::regex_search(out, std::regex(who + ".*the wall clock stepped " + kAhead3600 + R"( \(step 2\))")))
         << who << "\n" << out;
   }
   std::smatch m;
@@ -115,7 +120,7 @@ TEST_F(ClockSteps, TheRealTimeScenarioRidesOutWallClockStepsAndFlagsThem) {
   Process info_cmd(binary_path("argus"), {"bag", "info", rec});
   ASSERT_EQ(info_cmd.wait(30s), 0) << info_cmd.err();
   const std::string info = info_cmd.out();
-  EXPECT_TRUE(std::regex_search(info, std::regex(R"(clock: +the wall clock stepped back (29\.9|30\.0)\d* s at [\d.]+ s, ahead 3(599\.9|600\.0)\d* s at [\d.]+ s)")))
+  EXPECT_TRUE(std::regex_search(info, std::regex("clock: +the wall clock stepped " + kBack30 + R"( at [\d.]+ s, )" + kAhead3600 + R"( at [\d.]+ s)")))
       << info;
 
   // Log times never step (the duration is the run's), the images' stamps do, once each way.
@@ -173,10 +178,8 @@ TEST_F(ClockSteps, RealTimeDynamicsKeepsItsPaceAndFlagsTheSteps) {
   ASSERT_EQ(dyn.wait(60s), 0) << dyn.err();
   const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string err = dyn.err(), out = dyn.out();
-  // Measured as wall minus monotonic time between two looks: a few ms off when the process is
-  // slow (3599.993 under TSan), as in the scenario test above.
-  EXPECT_TRUE(std::regex_search(err, std::regex(R"(the wall clock stepped back (29\.9|30\.0)\d* s)"))) << err;
-  EXPECT_TRUE(std::regex_search(err, std::regex(R"(the wall clock stepped ahead 3(599\.9|600\.0)\d* s)"))) << err;
+  EXPECT_TRUE(std::regex_search(err, std::regex("the wall clock stepped " + kBack30))) << err;
+  EXPECT_TRUE(std::regex_search(err, std::regex("the wall clock stepped " + kAhead3600))) << err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(([0-9.]+) s simulated in ([0-9.]+) s .*, (\d+) steps of the wall clock)")))
       << out;
