@@ -9,11 +9,10 @@
 // frame, the recording on B is complete with every image and a track list per frame, nothing
 // counted lost, and the image bytes really crossed the veth.
 //
-// The discovery-server variant is DISABLED (a known limit, not understood): the camera never
-// sees its two subscribers in some runs. Measured: 3 of 3 runs failed when it was written; later
-// 12 of 12 passed (plain build, both cores busy), then 4 of 7 failed under TSan, while the same
-// processes with the same arguments started by a shell script under TSan found each other in
-// 6 of 6 runs. Run it with --gtest_also_run_disabled_tests.
+// The discovery-server variant missed in about 5 of 12 runs under ThreadSanitizer until
+// NetnsPair waited for the veth to be operationally up: a recorder started before that
+// announced only loopback locators (Fast DDS lists running interfaces once, at participant
+// creation), so the server's replies never reached host B. 15 of 15 runs passed after.
 
 #include <gtest/gtest.h>
 
@@ -101,7 +100,7 @@ void run_across_hosts(bool discovery_server) {
 
 TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherWithMulticastDiscovery) { run_across_hosts(false); }
 
-TEST(MultiHost, DISABLED_CameraOnOneHostFeedsTrackerAndRecorderOnAnotherThroughADiscoveryServer) { run_across_hosts(true); }
+TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherThroughADiscoveryServer) { run_across_hosts(true); }
 
 }  // namespace
 }  // namespace argus::test

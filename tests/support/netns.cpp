@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 
 #include "tests/support/process.hpp"
 
@@ -54,6 +55,7 @@ NetnsPair::NetnsPair(bool multicast) {
       ip({"-n", names_[h], "link", "set", veths_[h], "up"});
       if (multicast) ip({"-n", names_[h], "route", "add", "224.0.0.0/4", "dev", veths_[h]});
     }
+    wait_until_running();
   } catch (...) {
     remove();
     throw;
@@ -61,6 +63,27 @@ NetnsPair::NetnsPair(bool multicast) {
 }
 
 NetnsPair::~NetnsPair() { remove(); }
+
+void NetnsPair::wait_until_running() const {
+  // `ip link set up` returns before the kernel marks the link's operational state up, and until
+  // then the interface lacks IFF_RUNNING. Fast DDS lists only running interfaces when a
+  // participant is made; with none but loopback it announces 127.0.0.1 and stays unreachable
+  // from the other host for its whole life (seen: a recorder started that early announced
+  // only loopback locators, and the discovery server's replies went to host A's own
+  // loopback). A real host's network is up before its services start; so is this one's.
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  for (int h = 0; h < 2; ++h) {
+    for (;;) {
+      Process p(ip_binary(), exec_args(h, "/bin/cat", {"/sys/class/net/" + veths_[h] + "/operstate"}));
+      if (p.wait(10s) == 0 && p.out().rfind("up", 0) == 0) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        throw std::runtime_error("NetnsPair: " + veths_[h] + " in " + names_[h] + " is not up after 10 s (operstate '" +
+                                 p.out() + "')");
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+}
 
 void NetnsPair::remove() noexcept {
   // Deleting a namespace deletes its end of the veth, and with it the pair.

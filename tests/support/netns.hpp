@@ -30,7 +30,8 @@ class NetnsPair {
   [[nodiscard]] uint64_t tx_bytes(int host) const;
 
  private:
-  void remove() noexcept;  // both namespaces, if they exist
+  void remove() noexcept;             // both namespaces, if they exist
+  void wait_until_running() const;    // both veth ends operationally up (IFF_RUNNING)
   std::string names_[2], addresses_[2], veths_[2];
 };
 
