@@ -147,7 +147,7 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   if (const auto keystore = resolve_keystore(options.security_keystore)) {
     security = locate_security_files(*keystore, resolve_identity(options.security_identity, options.name));
     verify_security_files(*security);  // a clear error here instead of a participant that never matches
-    apply_security(*security, qos);
+    apply_security(*security, options.domain_id, qos);
     security_identity_ = security->identity;
   }
   participant_ = factory->create_participant(options.domain_id, qos, options.listener,

@@ -1,5 +1,6 @@
 #include "common/dds/security.hpp"
 
+#include <fastrtps/utils/IPLocator.h>
 #include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
@@ -210,7 +211,28 @@ void verify_security_files(const SecurityFiles& f) {
   }
 }
 
-void apply_security(const SecurityFiles& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+void serialize_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  namespace frtps = eprosima::fastrtps::rtps;
+  auto& builtin = qos.wire_protocol().builtin;
+  if (builtin.discovery_config.discoveryProtocol != frtps::DiscoveryProtocol_t::SIMPLE) return;
+  if (!builtin.metatrafficUnicastLocatorList.empty() || !builtin.metatrafficMulticastLocatorList.empty() ||
+      !builtin.initialPeersList.empty()) {
+    return;
+  }
+  frtps::Locator_t unicast;  // UDPv4, any address (the transport's interfaces), port 0: Fast DDS picks it
+  builtin.metatrafficUnicastLocatorList.push_back(unicast);
+  const auto& port = qos.wire_protocol().port;
+  for (int id = 0; id < kSecurePeerIds; ++id) {
+    frtps::Locator_t peer;
+    frtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+    // RTPS 2.2 §9.6.1.1: the metatraffic unicast port of participant `id` in the domain.
+    peer.port = port.portBase + port.domainIDGain * domain_id + port.offsetd1 +
+                port.participantIDGain * static_cast<uint32_t>(id);
+    builtin.initialPeersList.push_back(peer);
+  }
+}
+
+void apply_security(const SecurityFiles& f, uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
   auto& p = qos.properties().properties();
   const auto add = [&p](const std::string& name, const std::string& value) { p.emplace_back(name, value); };
   add("dds.sec.auth.plugin", "builtin.PKI-DH");
@@ -222,6 +244,7 @@ void apply_security(const SecurityFiles& f, eprosima::fastdds::dds::DomainPartic
   add("dds.sec.access.builtin.Access-Permissions.governance", file_uri(f.governance));
   add("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(f.permissions));
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  serialize_secure_discovery(domain_id, qos);
 }
 
 }  // namespace argus::dds

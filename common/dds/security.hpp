@@ -12,6 +12,7 @@
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -53,7 +54,25 @@ struct SecurityFiles {
 /// content, and the permissions name the certificate's subject.
 void verify_security_files(const SecurityFiles& files);
 
-/// Adds the plugin properties for `files` to a participant QoS.
-void apply_security(const SecurityFiles& files, eprosima::fastdds::dds::DomainParticipantQos& qos);
+/// Adds the plugin properties for `files` to a participant QoS, and gives a participant with
+/// simple discovery one metatraffic port (see serialize_secure_discovery).
+void apply_security(const SecurityFiles& files, uint32_t domain_id,
+                    eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// Participant ids of this host that a secure participant announces itself to (initial peers).
+inline constexpr int kSecurePeerIds = 32;
+
+/// Fast DDS 2.9.1 matches the handshake endpoints of a newly discovered participant through
+/// temporaries that SecurityManager shares without a lock (match_builtin_endpoints; fixed
+/// upstream by replacing them with pools, Fast DDS PR #3362, not in Debian's 2.9.1). Discovery
+/// reaches a participant on one receive thread per metatraffic port (UDP and shared-memory,
+/// multicast and unicast), so two participants discovered at once can get crossed handshake
+/// endpoints: that pair never authenticates and stays deaf for the whole run. With one
+/// metatraffic port there is one receive thread and no crossing: a single UDP unicast locator
+/// (port chosen by Fast DDS as usual), no multicast, and the discovery ports of participant ids
+/// 0..kSecurePeerIds-1 on 127.0.0.1 as initial peers. Only when the profile sets no
+/// metatraffic locators and no initial peers of its own, and discovery is SIMPLE (a discovery
+/// server has its own locators).
+void serialize_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 }  // namespace argus::dds

@@ -9,17 +9,20 @@
 //     rightful identity receives the images;
 //   - a tampered governance file, a foreign certificate and a missing identity stop start-up
 //     with an error naming the file;
-//   - DISABLED (a known limit, see below): the surveillance scenario and the UAV mission run
-//     encrypted; the surveillance run gives the same head commands, byte for byte, as without.
+//   - the UAV mission runs encrypted and reaches its goal;
+//   - DISABLED (a known limit, see below): the surveillance scenario runs encrypted and gives
+//     the same head commands, byte for byte, as without.
 //
-// Why the scenario tests are disabled: with Fast DDS 2.9's security plugins some pairs of
-// participants in a scenario never exchange key material ("No key material yet" from
-// SECURITY_CRYPTO, with ARGUS_DDS_LOG=warning) and stay deaf to each other for the whole run:
-// measured 13 of 25 secure surveillance runs complete (7 processes; the others stop on a
-// service whose status never reaches argus-dynamics, or stall in lockstep), 4 of 5 secure UAV
-// missions. The same with rtps/metadata protection off, over UDP only, or without data-sharing.
-// Pairs of two processes (the tests above) did not fail. Run them by hand with
-// --gtest_also_run_disabled_tests.
+// Secure scenarios: Fast DDS 2.9.1 crosses the handshake endpoints of participants discovered
+// at the same moment on different receive threads, and such a pair stays deaf for the run
+// (common/dds/security.hpp, serialize_secure_discovery, which gives secure participants one
+// metatraffic port). Measured with `argus launch ... --keystore`: surveillance 9 of 15 runs
+// completed without that, 47 of 50 with it; UAV mission 18 of 18 with it (4 of 5 before,
+// earlier). The 3 surveillance runs that still failed were the same pair each time:
+// argus-dynamics never paired its writer with argus-surveillance's reader ("No key material
+// yet" from SECURITY_CRYPTO, ARGUS_DDS_LOG=warning), so the lockstep stalled at t = 0. That is a
+// second loss, of one reader's crypto tokens, not found; so that test stays disabled. Run it by
+// hand with --gtest_also_run_disabled_tests.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -308,7 +311,7 @@ TEST_F(Security, DISABLED_TheSurveillanceScenarioRunsEncryptedWithTheSameHeadCom
   }
 }
 
-TEST_F(Security, DISABLED_TheUavMissionRunsEncrypted) {
+TEST_F(Security, TheUavMissionRunsEncrypted) {
   Scenario s(std::string(ARGUS_SOURCE_DIR) + "/deploy/uav_mission/launch.pbtxt", {"--keystore", *keystore_});
   ASSERT_EQ(s.wait_exit(300s), 0) << s.output();
   s.expect_clean();

@@ -1,0 +1,63 @@
+// serialize_secure_discovery (common/dds/security.hpp): a secure participant gets one
+// metatraffic port, so that Fast DDS 2.9.1 handles all its discovery and handshakes on one
+// receive thread, and finds the participants of this host through unicast initial peers.
+
+#include <gtest/gtest.h>
+
+#include <fastrtps/utils/IPLocator.h>
+
+#include "common/dds/security.hpp"
+
+namespace argus::dds {
+namespace {
+
+namespace frtps = eprosima::fastrtps::rtps;
+using eprosima::fastdds::dds::DomainParticipantQos;
+
+TEST(SecureDiscovery, OneUnicastMetatrafficLocatorNoMulticastAndThisHostsPortsAsPeers) {
+  DomainParticipantQos qos;
+  serialize_secure_discovery(7, qos);
+  const auto& b = qos.wire_protocol().builtin;
+  ASSERT_EQ(b.metatrafficUnicastLocatorList.size(), 1u);
+  const frtps::Locator_t& meta = *b.metatrafficUnicastLocatorList.begin();
+  EXPECT_EQ(meta.kind, LOCATOR_KIND_UDPv4);
+  EXPECT_EQ(meta.port, 0u) << "Fast DDS picks the participant's port, as without security";
+  EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
+  ASSERT_EQ(b.initialPeersList.size(), static_cast<size_t>(kSecurePeerIds));
+  int id = 0;
+  for (const frtps::Locator_t& peer : b.initialPeersList) {
+    EXPECT_EQ(frtps::IPLocator::toIPv4string(peer), "127.0.0.1");
+    // RTPS 2.2 9.6.1.1 with the default gains: 7400 + 250 * domain + 10 + 2 * participant id.
+    EXPECT_EQ(peer.port, 7400u + 250u * 7u + 10u + 2u * static_cast<uint32_t>(id)) << "participant id " << id;
+    ++id;
+  }
+}
+
+TEST(SecureDiscovery, LeavesAProfilesOwnLocatorsAndPeersAlone) {
+  DomainParticipantQos qos;
+  frtps::Locator_t peer;
+  frtps::IPLocator::setIPv4(peer, 10, 0, 0, 2);
+  qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  serialize_secure_discovery(7, qos);
+  EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 1u);
+  EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
+
+  DomainParticipantQos meta;
+  frtps::Locator_t own;
+  own.port = 12000;
+  meta.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(own);
+  serialize_secure_discovery(7, meta);
+  EXPECT_EQ(meta.wire_protocol().builtin.metatrafficUnicastLocatorList.size(), 1u);
+  EXPECT_TRUE(meta.wire_protocol().builtin.initialPeersList.empty());
+}
+
+TEST(SecureDiscovery, LeavesADiscoveryServerClientAlone) {
+  DomainParticipantQos qos;
+  qos.wire_protocol().builtin.discovery_config.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
+  serialize_secure_discovery(7, qos);
+  EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
+  EXPECT_TRUE(qos.wire_protocol().builtin.initialPeersList.empty());
+}
+
+}  // namespace
+}  // namespace argus::dds
