@@ -58,6 +58,9 @@ std::vector<uint64_t> decode_checksums(const std::string& path, int frames) {
 
 TEST(CameraToProbe, VtestFramesArriveIntactAndInOrder) {
   constexpr int kFrames = 120;
+  // Under a sanitizer the probe (a checksum of every 1.3 MB frame) is slower than 60 Hz, and a
+  // live image stream drops what a slow reader misses (keep-last 4): a slower camera there.
+  constexpr int kRateHz = 60 / kSanitizerSlowdown;
   DomainLease domain;
   const std::string topic = unique_name("it_camera") + "/image";
   Process probe(binary_path("argus-image-probe"),
@@ -65,7 +68,7 @@ TEST(CameraToProbe, VtestFramesArriveIntactAndInOrder) {
                  "--timeout", "60"});
   Process camera(binary_path("argus-camera"),
                  {"--domain", domain.str(), "--source", "video:" + kVtest, "--topic", topic,
-                  "--frames", std::to_string(kFrames), "--rate", "60", "--wait-subscribers", "1"});
+                  "--frames", std::to_string(kFrames), "--rate", std::to_string(kRateHz), "--wait-subscribers", "1"});
 
   const auto camera_code = camera.wait(60s);
   const auto probe_code = probe.wait(60s);
@@ -101,7 +104,7 @@ TEST(CameraToProbe, VtestFramesArriveIntactAndInOrder) {
   // At 60 Hz the stamps are ~16.7 ms apart on average.
   const double mean_ms = static_cast<double>(lines.back().stamp_ns - lines.front().stamp_ns) /
                          1e6 / (kFrames - 1);
-  EXPECT_NEAR(mean_ms, 1000.0 / 60.0, 3.0);
+  EXPECT_NEAR(mean_ms, 1000.0 / kRateHz, 3.0);
 }
 
 TEST(CameraToProbe, SyntheticSceneResizedToMono) {

@@ -72,18 +72,21 @@ TEST(Launch, SigintStopsEverythingCleanly) {
 }
 
 TEST(Launch, ReadinessTimeoutIsReportedClearly) {
+  // The probe must have made its participant (and its /dev/shm files, which expect_clean
+  // checks the launcher saw) before the timeout: 1 s, longer under a sanitizer.
+  const std::string timeout = std::to_string(kSanitizerSlowdown);
   const std::string manifest =
       "process {\n"
       "  name: \"probe\"\n"
       "  binary: \"argus-image-probe\"\n"
       "  args: [\"--topic\", \"nobody/publishes/this\"]\n"
-      "  ready { first_sample_topic: \"nobody/publishes/this\" timeout_s: 1 }\n"
+      "  ready { first_sample_topic: \"nobody/publishes/this\" timeout_s: " + timeout + " }\n"
       "}\n";
   Scenario s(write_temp_file("launch.pbtxt", manifest));
   const auto code = s.wait_exit(30s);
   ASSERT_TRUE(code.has_value()) << s.output();
   EXPECT_EQ(*code, 1);
-  EXPECT_NE(s.output().find("probe: not ready after 1.0 s (waiting for a first sample on "
+  EXPECT_NE(s.output().find("probe: not ready after " + timeout + ".0 s (waiting for a first sample on "
                             "'nobody/publishes/this')"),
             std::string::npos)
       << s.output();

@@ -194,7 +194,9 @@ TEST_F(Security, TheMarkerOfTheImagesIsRecordedButNeitherInSharedMemoryNorOnTheW
     EXPECT_EQ(s.recorded, 60u);
     EXPECT_EQ(s.recorded_with_marker, s.recorded);  // the plain text reached the recorder
     EXPECT_GT(s.udp_packets, 20u);                  // secure discovery and (UDP profile) data crossed lo
-    EXPECT_GT(s.shm_scans, 10u);
+    // The watch read /dev/shm many times while the images flowed (each scan reads every segment:
+    // fewer under a sanitizer, 3 measured under ThreadSanitizer).
+    EXPECT_GE(s.shm_scans, 10u / kSanitizerSlowdown);
     EXPECT_EQ(s.udp_hits, 0u);
     EXPECT_EQ(s.shm_hits, 0u) << "marker in /dev/shm/" << s.shm_file;
   }

@@ -31,6 +31,8 @@ namespace fs = std::filesystem;
 
 const std::string kScenario = std::string(ARGUS_SOURCE_DIR) + "/deploy/surveillance_vtest";
 const std::string kVideo = std::string(OPENCV_DATA_DIR) + "/vtest.avi";
+// The live runs' camera rate: real time, so a sanitizer's slowdown must not outrun the tracker.
+constexpr double kVtestRateHz = 20.0 / kSanitizerSlowdown;
 
 struct VtestRun {
   std::string recording, output;
@@ -55,8 +57,8 @@ VtestRun run_scenario(double rate_hz, int frames) {
 TEST(SurveillanceVtest, TheWholeVideoOverDdsGivesPersistentTracksAndAReport) {
   if (!fs::exists(kVideo)) GTEST_SKIP() << kVideo << " not found (install opencv-doc)";
   // 795 frames at 20 Hz instead of the video's 10: 40 s; the tracker keeps up (< 2 ms a frame
-  // here, about 40 ms in a sanitizer build).
-  const VtestRun run = run_scenario(20.0, 0);
+  // here, about 40 ms in a sanitizer build, more under ThreadSanitizer: a third of the rate there).
+  const VtestRun run = run_scenario(kVtestRateHz, 0);
   ASSERT_EQ(run.exit, 0) << run.output;
   ASSERT_FALSE(run.recording.empty()) << run.output;
   EXPECT_NE(run.output.find("argus-surveillance: 795 frames tracked"), std::string::npos) << run.output;
@@ -111,7 +113,7 @@ std::string replay_through_tracker(const std::string& recording) {
 
 TEST(SurveillanceReplay, ReplayingARecordedCameraTwiceGivesIdenticalTracks) {
   if (!fs::exists(kVideo)) GTEST_SKIP() << kVideo << " not found (install opencv-doc)";
-  const VtestRun run = run_scenario(20.0, 300);
+  const VtestRun run = run_scenario(kVtestRateHz, 300);
   ASSERT_EQ(run.exit, 0) << run.output;
   ASSERT_FALSE(run.recording.empty()) << run.output;
   const std::string a = replay_through_tracker(run.recording);
