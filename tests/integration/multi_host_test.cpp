@@ -42,11 +42,21 @@ void run_across_hosts(bool discovery_server) {
   }
   DomainLease d;
   std::map<std::string, std::string> env{{"ARGUS_DDS_PROFILES", kLanProfile}};
-  std::unique_ptr<Process> server;
+  // The server is Fast DDS' own binary, with its shared-memory transport: stopped by SIGINT it
+  // removes its /dev/shm segment, which the SIGKILL of ~Process (after a failed assertion
+  // returns early) would leave behind. It stops before the namespaces go.
+  struct Interrupt {
+    void operator()(Process* p) const {
+      p->signal(SIGINT);
+      (void)p->wait(10s);
+      delete p;
+    }
+  };
+  std::unique_ptr<Process, Interrupt> server;
   if (discovery_server) {
-    server = std::make_unique<Process>(
+    server.reset(new Process(
         ip_binary(), hosts->exec_args(0, "/usr/bin/fast-discovery-server",
-                                      {"-i", "0", "-l", hosts->address(0), "-p", "11811"}));
+                                      {"-i", "0", "-l", hosts->address(0), "-p", "11811"})));
     ASSERT_TRUE(eventually([&] { return server->out().find("Server is running") != std::string::npos; }, 10s))
         << server->out() << server->err();
     env["ROS_DISCOVERY_SERVER"] = hosts->address(0) + ":11811";
@@ -82,7 +92,6 @@ void run_across_hosts(bool discovery_server) {
   rec.signal(SIGINT);
   EXPECT_EQ(tracker.wait(30s), 0) << tracker.err();
   ASSERT_EQ(rec.wait(30s), 0) << rec.err();
-  if (server) server->signal(SIGINT);
 
   const auto bag = bag_counts(file);
   EXPECT_TRUE(bag.complete) << bag.json;
