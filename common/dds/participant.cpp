@@ -149,6 +149,15 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     verify_security_files(*security);  // a clear error here instead of a participant that never matches
     apply_security(*security, options.domain_id, qos);
     security_identity_ = security->identity;
+    // Two secure participants of one process (the recorder's, the launcher's) would hand each
+    // other their handshake messages on the sender's thread, beside the receive thread, into
+    // the same unlocked temporaries as single_port_secure_discovery avoids (security.hpp).
+    // Builtin traffic through the transport instead; user data stays intra-process.
+    auto settings = eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings();
+    if (settings.intraprocess_delivery == eprosima::fastrtps::INTRAPROCESS_FULL) {
+      settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_USER_DATA_ONLY;
+      eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+    }
   }
   participant_ = factory->create_participant(options.domain_id, qos, options.listener,
                                              fdds::StatusMask::none());

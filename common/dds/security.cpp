@@ -1,5 +1,6 @@
 #include "common/dds/security.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <openssl/bio.h>
 #include <openssl/err.h>
@@ -14,6 +15,7 @@
 #include <memory>
 
 #include "common/core/error.hpp"
+#include "common/core/log.hpp"
 
 namespace argus::dds {
 namespace fs = std::filesystem;
@@ -211,7 +213,7 @@ void verify_security_files(const SecurityFiles& f) {
   }
 }
 
-void serialize_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+void single_port_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
   namespace frtps = eprosima::fastrtps::rtps;
   auto& builtin = qos.wire_protocol().builtin;
   if (builtin.discovery_config.discoveryProtocol != frtps::DiscoveryProtocol_t::SIMPLE) return;
@@ -221,14 +223,22 @@ void serialize_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::Doma
   }
   frtps::Locator_t unicast;  // UDPv4, any address (the transport's interfaces), port 0: Fast DDS picks it
   builtin.metatrafficUnicastLocatorList.push_back(unicast);
-  const auto& port = qos.wire_protocol().port;
-  for (int id = 0; id < kSecurePeerIds; ++id) {
+  for (uint32_t id = 0; id < static_cast<uint32_t>(kSecurePeerIds); ++id) {
     frtps::Locator_t peer;
     frtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
-    // RTPS 2.2 §9.6.1.1: the metatraffic unicast port of participant `id` in the domain.
-    peer.port = port.portBase + port.domainIDGain * domain_id + port.offsetd1 +
-                port.participantIDGain * static_cast<uint32_t>(id);
+    peer.port = qos.wire_protocol().port.getUnicastPort(domain_id, id);  // RTPS 2.2 §9.6.1.1
     builtin.initialPeersList.push_back(peer);
+  }
+  // A transport on other interfaces than loopback (the LAN profile): peers on other hosts are
+  // not among the initial peers, and nothing else would say so.
+  for (const auto& t : qos.transport().user_transports) {
+    const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
+    if (udp && udp->interfaceWhiteList != std::vector<std::string>{"127.0.0.1"}) {
+      ARGUS_WARN("DDS Security: this participant discovers secure peers on this host only (one metatraffic "
+                 "port against a Fast DDS 2.9 race, see common/dds/security.hpp); across hosts use a profile "
+                 "with initial peers");
+      break;
+    }
   }
 }
 
@@ -244,7 +254,7 @@ void apply_security(const SecurityFiles& f, uint32_t domain_id, eprosima::fastdd
   add("dds.sec.access.builtin.Access-Permissions.governance", file_uri(f.governance));
   add("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(f.permissions));
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-  serialize_secure_discovery(domain_id, qos);
+  single_port_secure_discovery(domain_id, qos);
 }
 
 }  // namespace argus::dds

@@ -55,7 +55,7 @@ struct SecurityFiles {
 void verify_security_files(const SecurityFiles& files);
 
 /// Adds the plugin properties for `files` to a participant QoS, and gives a participant with
-/// simple discovery one metatraffic port (see serialize_secure_discovery).
+/// simple discovery one metatraffic port (see single_port_secure_discovery).
 void apply_security(const SecurityFiles& files, uint32_t domain_id,
                     eprosima::fastdds::dds::DomainParticipantQos& qos);
 
@@ -68,11 +68,15 @@ inline constexpr int kSecurePeerIds = 32;
 /// reaches a participant on one receive thread per metatraffic port (UDP and shared-memory,
 /// multicast and unicast), so two participants discovered at once can get crossed handshake
 /// endpoints: that pair never authenticates and stays deaf for the whole run. With one
-/// metatraffic port there is one receive thread and no crossing: a single UDP unicast locator
-/// (port chosen by Fast DDS as usual), no multicast, and the discovery ports of participant ids
-/// 0..kSecurePeerIds-1 on 127.0.0.1 as initial peers. Only when the profile sets no
-/// metatraffic locators and no initial peers of its own, and discovery is SIMPLE (a discovery
-/// server has its own locators).
-void serialize_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos);
+/// metatraffic port there is one receive thread: a single UDP unicast locator (any address of
+/// the transport, port chosen by Fast DDS as usual), no multicast, and the discovery ports of
+/// participant ids 0..kSecurePeerIds-1 on 127.0.0.1 as initial peers (so secure participants
+/// find only those of this host). Only when the profile sets no metatraffic locators and no
+/// initial peers of its own, and discovery is SIMPLE (a discovery server has its own locators;
+/// Fast DDS 2.9's server and client discovery never start the security handshake at all).
+/// The other way in, a sibling participant of the same process handing over its handshake
+/// messages on its own thread, is closed by Participant (intra-process delivery of user data
+/// only, when security is on).
+void single_port_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 }  // namespace argus::dds

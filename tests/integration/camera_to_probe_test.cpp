@@ -101,7 +101,7 @@ TEST(CameraToProbe, VtestFramesArriveIntactAndInOrder) {
       EXPECT_GT(l.stamp_ns, lines[i - 1].stamp_ns) << "frame " << i;
     }
   }
-  // At 60 Hz the stamps are ~16.7 ms apart on average.
+  // The stamps are one period apart on average (16.7 ms at 60 Hz).
   const double mean_ms = static_cast<double>(lines.back().stamp_ns - lines.front().stamp_ns) /
                          1e6 / (kFrames - 1);
   EXPECT_NEAR(mean_ms, 1000.0 / kRateHz, 3.0);

@@ -15,10 +15,10 @@
 //
 // Secure scenarios: Fast DDS 2.9.1 crosses the handshake endpoints of participants discovered
 // at the same moment on different receive threads, and such a pair stays deaf for the run
-// (common/dds/security.hpp, serialize_secure_discovery, which gives secure participants one
+// (common/dds/security.hpp, single_port_secure_discovery, which gives secure participants one
 // metatraffic port). Measured with `argus launch ... --keystore`: surveillance 9 of 15 runs
-// completed without that, 47 of 50 with it; UAV mission 18 of 18 with it (4 of 5 before,
-// earlier). The 3 surveillance runs that still failed were the same pair each time:
+// completed without that, 61 of 65 with it; UAV mission 18 of 18 with it (4 of 5 before,
+// earlier). The 4 surveillance runs that still failed were the same pair each time:
 // argus-dynamics never paired its writer with argus-surveillance's reader ("No key material
 // yet" from SECURITY_CRYPTO, ARGUS_DDS_LOG=warning), so the lockstep stalled at t = 0. That is a
 // second loss, of one reader's crypto tokens, not found; so that test stays disabled. Run it by
@@ -196,7 +196,7 @@ TEST_F(Security, TheMarkerOfTheImagesIsRecordedButNeitherInSharedMemoryNorOnTheW
     EXPECT_GT(s.udp_packets, 20u);                  // secure discovery and (UDP profile) data crossed lo
     // The watch read /dev/shm many times while the images flowed (each scan reads every segment:
     // fewer under a sanitizer, 3 measured under ThreadSanitizer).
-    EXPECT_GE(s.shm_scans, 10u / kSanitizerSlowdown);
+    EXPECT_GT(s.shm_scans, kSanitizerSlowdown > 1 ? 2u : 10u);
     EXPECT_EQ(s.udp_hits, 0u);
     EXPECT_EQ(s.shm_hits, 0u) << "marker in /dev/shm/" << s.shm_file;
   }

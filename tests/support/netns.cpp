@@ -5,7 +5,6 @@
 #include <atomic>
 #include <filesystem>
 #include <stdexcept>
-#include <thread>
 
 #include "tests/support/process.hpp"
 
@@ -71,17 +70,17 @@ void NetnsPair::wait_until_running() const {
   // from the other host for its whole life (seen: a recorder started that early announced
   // only loopback locators, and the discovery server's replies went to host A's own
   // loopback). A real host's network is up before its services start; so is this one's.
-  const auto deadline = std::chrono::steady_clock::now() + 10s;
   for (int h = 0; h < 2; ++h) {
-    for (;;) {
-      Process p(ip_binary(), exec_args(h, "/bin/cat", {"/sys/class/net/" + veths_[h] + "/operstate"}));
-      if (p.wait(10s) == 0 && p.out().rfind("up", 0) == 0) break;
-      if (std::chrono::steady_clock::now() > deadline) {
-        throw std::runtime_error("NetnsPair: " + veths_[h] + " in " + names_[h] + " is not up after 10 s (operstate '" +
-                                 p.out() + "')");
-      }
-      std::this_thread::sleep_for(10ms);
-    }
+    const std::string operstate = "/sys/class/net/" + veths_[h] + "/operstate";
+    std::string last;
+    const bool up = eventually(
+        [&] {
+          Process p(ip_binary(), exec_args(h, "/bin/cat", {operstate}));
+          last = p.wait(10s) == 0 ? p.out() : p.err();
+          return last.rfind("up", 0) == 0;
+        },
+        10s);
+    if (!up) throw std::runtime_error("NetnsPair: " + veths_[h] + " in " + names_[h] + " is not up after 10 s: " + last);
   }
 }
 

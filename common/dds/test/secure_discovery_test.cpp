@@ -1,9 +1,10 @@
-// serialize_secure_discovery (common/dds/security.hpp): a secure participant gets one
+// single_port_secure_discovery (common/dds/security.hpp): a secure participant gets one
 // metatraffic port, so that Fast DDS 2.9.1 handles all its discovery and handshakes on one
 // receive thread, and finds the participants of this host through unicast initial peers.
 
 #include <gtest/gtest.h>
 
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include "common/dds/security.hpp"
@@ -16,11 +17,12 @@ using eprosima::fastdds::dds::DomainParticipantQos;
 
 TEST(SecureDiscovery, OneUnicastMetatrafficLocatorNoMulticastAndThisHostsPortsAsPeers) {
   DomainParticipantQos qos;
-  serialize_secure_discovery(7, qos);
+  single_port_secure_discovery(7, qos);
   const auto& b = qos.wire_protocol().builtin;
   ASSERT_EQ(b.metatrafficUnicastLocatorList.size(), 1u);
   const frtps::Locator_t& meta = *b.metatrafficUnicastLocatorList.begin();
   EXPECT_EQ(meta.kind, LOCATOR_KIND_UDPv4);
+  EXPECT_TRUE(frtps::IPLocator::isAny(meta)) << "any address: the transport's own interfaces";
   EXPECT_EQ(meta.port, 0u) << "Fast DDS picks the participant's port, as without security";
   EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
   ASSERT_EQ(b.initialPeersList.size(), static_cast<size_t>(kSecurePeerIds));
@@ -38,7 +40,7 @@ TEST(SecureDiscovery, LeavesAProfilesOwnLocatorsAndPeersAlone) {
   frtps::Locator_t peer;
   frtps::IPLocator::setIPv4(peer, 10, 0, 0, 2);
   qos.wire_protocol().builtin.initialPeersList.push_back(peer);
-  serialize_secure_discovery(7, qos);
+  single_port_secure_discovery(7, qos);
   EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 1u);
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
 
@@ -46,17 +48,43 @@ TEST(SecureDiscovery, LeavesAProfilesOwnLocatorsAndPeersAlone) {
   frtps::Locator_t own;
   own.port = 12000;
   meta.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(own);
-  serialize_secure_discovery(7, meta);
+  single_port_secure_discovery(7, meta);
   EXPECT_EQ(meta.wire_protocol().builtin.metatrafficUnicastLocatorList.size(), 1u);
   EXPECT_TRUE(meta.wire_protocol().builtin.initialPeersList.empty());
 }
 
-TEST(SecureDiscovery, LeavesADiscoveryServerClientAlone) {
+TEST(SecureDiscovery, LeavesDiscoveryServerClientsAlone) {
+  for (const auto protocol : {frtps::DiscoveryProtocol_t::CLIENT, frtps::DiscoveryProtocol_t::SUPER_CLIENT}) {
+    DomainParticipantQos qos;
+    qos.wire_protocol().builtin.discovery_config.discoveryProtocol = protocol;
+    single_port_secure_discovery(7, qos);
+    EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
+    EXPECT_TRUE(qos.wire_protocol().builtin.initialPeersList.empty());
+  }
+}
+
+TEST(SecureDiscovery, LeavesAProfilesOwnMulticastLocatorAlone) {
   DomainParticipantQos qos;
-  qos.wire_protocol().builtin.discovery_config.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
-  serialize_secure_discovery(7, qos);
+  frtps::Locator_t group;
+  frtps::IPLocator::setIPv4(group, 239, 255, 0, 1);
+  qos.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(group);
+  single_port_secure_discovery(7, qos);
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
   EXPECT_TRUE(qos.wire_protocol().builtin.initialPeersList.empty());
+}
+
+// What the participant calls: the plugins and the one-port layout come together.
+TEST(SecureDiscovery, ApplySecuritySetsThePluginsAndTheOnePortLayout) {
+  const SecurityFiles f{"ks", "camera", "ks/ca.pem", "ks/gov.p7s", "ks/cert.pem", "ks/key.pem", "ks/perm.p7s"};
+  DomainParticipantQos qos;
+  apply_security(f, 3, qos);
+  const std::string* auth =
+      eprosima::fastrtps::rtps::PropertyPolicyHelper::find_property(qos.properties(), "dds.sec.auth.plugin");
+  ASSERT_NE(auth, nullptr);
+  EXPECT_EQ(*auth, "builtin.PKI-DH");
+  EXPECT_EQ(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.size(), 1u);
+  ASSERT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), static_cast<size_t>(kSecurePeerIds));
+  EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.begin()->port, 7400u + 250u * 3u + 10u);
 }
 
 }  // namespace
