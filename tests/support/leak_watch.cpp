@@ -6,11 +6,11 @@
 #include <linux/if_packet.h>
 #include <net/if.h>
 #include <netinet/ip.h>
-#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -76,6 +76,20 @@ void LeakWatch::sniff() {
   }
 }
 
+bool LeakWatch::holds_marker(int fd) const {
+  std::vector<uint8_t> buf(1 << 20);
+  const size_t overlap = marker_.size() - 1;  // a marker across two reads is still found
+  size_t kept = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd, buf.data() + kept, buf.size() - kept);
+    if (n <= 0) return false;
+    const size_t len = kept + static_cast<size_t>(n);
+    if (contains(buf.data(), len, marker_)) return true;
+    kept = std::min(len, overlap);
+    std::memmove(buf.data(), buf.data() + len - kept, kept);
+  }
+}
+
 void LeakWatch::scan_shm() {
   namespace fs = std::filesystem;
   while (!stop_) {
@@ -83,18 +97,14 @@ void LeakWatch::scan_shm() {
     for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
       const int fd = ::open(e.path().c_str(), O_RDONLY | O_CLOEXEC);
       if (fd < 0) continue;
+      // read(), not mmap(): a mapping shows in /proc/<pid>/maps, and whoever looks there to see
+      // whether a segment is still in use (the launcher, a test cleaning up after a kill -9,
+      // running beside this one under ctest -j2) would keep another test's dead segment.
       struct stat st {};
-      if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-        const auto size = static_cast<size_t>(st.st_size);
-        void* p = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
-        if (p != MAP_FAILED) {
-          if (contains(static_cast<const uint8_t*>(p), size, marker_)) {
-            ++shm_hits_;
-            std::lock_guard<std::mutex> lock(hit_mutex_);
-            hit_file_ = e.path().filename().string();
-          }
-          ::munmap(p, size);
-        }
+      if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 && holds_marker(fd)) {
+        ++shm_hits_;
+        std::lock_guard<std::mutex> lock(hit_mutex_);
+        hit_file_ = e.path().filename().string();
       }
       ::close(fd);
     }

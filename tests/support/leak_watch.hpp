@@ -32,6 +32,7 @@ class LeakWatch {
  private:
   void sniff();
   void scan_shm();
+  bool holds_marker(int fd) const;  // reads the file from its current offset to the end
 
   std::string marker_;
   int socket_ = -1;
