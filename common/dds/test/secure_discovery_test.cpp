@@ -15,6 +15,13 @@ namespace {
 namespace frtps = eprosima::fastrtps::rtps;
 using eprosima::fastdds::dds::DomainParticipantQos;
 
+frtps::Locator_t udp(frtps::octet a, frtps::octet b, frtps::octet c, frtps::octet d, uint32_t port = 0) {
+  frtps::Locator_t l;
+  frtps::IPLocator::setIPv4(l, a, b, c, d);
+  l.port = port;
+  return l;
+}
+
 TEST(SecureDiscovery, OneUnicastMetatrafficLocatorNoMulticastAndThisHostsPortsAsPeers) {
   DomainParticipantQos qos;
   single_port_secure_discovery(7, qos);
@@ -37,17 +44,13 @@ TEST(SecureDiscovery, OneUnicastMetatrafficLocatorNoMulticastAndThisHostsPortsAs
 
 TEST(SecureDiscovery, LeavesAProfilesOwnLocatorsAndPeersAlone) {
   DomainParticipantQos qos;
-  frtps::Locator_t peer;
-  frtps::IPLocator::setIPv4(peer, 10, 0, 0, 2);
-  qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  qos.wire_protocol().builtin.initialPeersList.push_back(udp(10, 0, 0, 2));
   single_port_secure_discovery(7, qos);
   EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 1u);
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
 
   DomainParticipantQos meta;
-  frtps::Locator_t own;
-  own.port = 12000;
-  meta.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(own);
+  meta.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(udp(0, 0, 0, 0, 12000));
   single_port_secure_discovery(7, meta);
   EXPECT_EQ(meta.wire_protocol().builtin.metatrafficUnicastLocatorList.size(), 1u);
   EXPECT_TRUE(meta.wire_protocol().builtin.initialPeersList.empty());
@@ -65,9 +68,7 @@ TEST(SecureDiscovery, LeavesDiscoveryServerClientsAlone) {
 
 TEST(SecureDiscovery, LeavesAProfilesOwnMulticastLocatorAlone) {
   DomainParticipantQos qos;
-  frtps::Locator_t group;
-  frtps::IPLocator::setIPv4(group, 239, 255, 0, 1);
-  qos.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(group);
+  qos.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(udp(239, 255, 0, 1));
   single_port_secure_discovery(7, qos);
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
   EXPECT_TRUE(qos.wire_protocol().builtin.initialPeersList.empty());
