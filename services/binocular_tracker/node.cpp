@@ -62,6 +62,7 @@ std::string format_summary(const GazeSummary& s) {
   if (s.first_cue_s >= 0) out << ", first intruder at " << fixed(s.first_cue_s, 2) << " s";
   if (s.first_fixation_s >= 0) out << ", fixated at " << fixed(s.first_fixation_s, 2) << " s";
   out << ", " << s.intrusions << " intrusions seen, " << s.bad_frames << " bad frames";
+  if (s.unknown_intruders > 0) out << ", " << s.unknown_intruders << " intrusions of unknown tracks ignored";
   if (s.incomplete > 0) out << ", " << s.incomplete << " frames without all their parts";
   if (s.dropped > 0) out << ", " << s.dropped << " frames skipped (the tracker fell behind)";
   const GazeTrackerCounters& c = s.counters;
@@ -178,10 +179,31 @@ bool GazeNode::cues_ready(int64_t stamp) const {
 
 void GazeNode::cue(int64_t stamp, GazeSummary& s) {
   if (!cues_configured_) return;
+  const msg::TrackList* list = nullptr;
+  if (lockstep_) {
+    const auto it = tracks_.find(stamp);
+    if (it != tracks_.end()) list = &it->second;
+  } else if (latest_tracks_) {
+    list = &*latest_tracks_;
+  }
+  const auto listed = [](const msg::TrackList& l, uint64_t id) {
+    return std::any_of(l.tracks().begin(), l.tracks().end(), [id](const msg::Track& t) { return t.id() == id; });
+  };
   // The events up to this frame, in stamp order (within a stamp, in the order written).
   while (!events_.empty() && events_.begin()->first <= stamp) {
     for (const msg::ZoneEvent& e : events_.begin()->second) {
       if (e.kind() == msg::ZONE_INTRUSION) {
+        // The tracker raises an intrusion for a track of its list of the same stamp. One that
+        // is not in it names no track this service could ever follow: kept, it would hold the
+        // place of the earliest intruder and starve every real one.
+        if (list != nullptr && list->header().stamp_ns() == e.header().stamp_ns() && list->tracks_dropped() == 0 &&
+            !listed(*list, e.track_id())) {
+          ++s.unknown_intruders;
+          status_.add_input_error();
+          ARGUS_WARN("intrusion at t = " << fixed(time::ns_to_s(e.header().stamp_ns()), 3) << " s names track "
+                                         << e.track_id() << ", which the track list of that stamp does not have: ignored");
+          continue;
+        }
         intruders_.try_emplace(e.track_id(), e.header().stamp_ns());
         ++s.intrusions;
       } else {
@@ -189,13 +211,6 @@ void GazeNode::cue(int64_t stamp, GazeSummary& s) {
       }
     }
     events_.erase(events_.begin());
-  }
-  const msg::TrackList* list = nullptr;
-  if (lockstep_) {
-    const auto it = tracks_.find(stamp);
-    if (it != tracks_.end()) list = &it->second;
-  } else if (latest_tracks_) {
-    list = &*latest_tracks_;
   }
   if (list != nullptr) {
     // Following a track: cue it while the tracker has it (also once it has left the area: the
@@ -207,6 +222,7 @@ void GazeNode::cue(int64_t stamp, GazeSummary& s) {
     } else {
       int64_t earliest = 0;
       for (const auto& [id, since] : intruders_) {
+        if (!listed(*list, id)) continue;  // not tracked now (lost, or not in the latest list yet)
         if (chosen == 0 || since < earliest) {
           chosen = id;
           earliest = since;
@@ -302,6 +318,12 @@ uint32_t GazeNode::handle(int64_t stamp, Parts& parts, GazeSummary& s) {
                                         << (frame.left.empty() ? "left: " + left_error : "right: " + right_error));
     } else {
       frame.head = from_msg(*parts.head);
+      const msg::HeadState& h = *parts.head;
+      if (!std::isfinite(h.pan_rad()) || !std::isfinite(h.tilt_rad()) || !std::isfinite(h.vergence_left_rad()) ||
+          !std::isfinite(h.vergence_right_rad())) {
+        ARGUS_WARN("stereo frame at t = " << fixed(time::ns_to_s(stamp), 3)
+                                          << " s skipped: its head state has NaN/Inf joints; the last command held");
+      }
       frame.left_camera = intrinsics_of(*parts.left_info);
       frame.right_camera = intrinsics_of(*parts.right_info);
       check_geometry(*parts.head);
@@ -385,11 +407,20 @@ GazeSummary GazeNode::run() {
           // Nothing complete: forget parts older than a second (their partners are lost).
           while (!pending_.empty() && std::chrono::steady_clock::now() - pending_.begin()->second.first_seen >
                                           std::chrono::seconds(1)) {
+            ++s.incomplete;
+            status_.add_dropped();
+            ARGUS_WARN("the stereo frame at t = " << fixed(time::ns_to_s(pending_.begin()->first), 3)
+                                                  << " s is dropped: not all its parts came within 1 s");
             pending_.erase(pending_.begin());
           }
           break;
         }
-        for (auto j = pending_.begin(); j != newest; ++j) s.dropped += j->second.complete() ? 1 : 0;
+        // Older frames are skipped for the newest (real time keeps up): counted, not logged.
+        for (auto j = pending_.begin(); j != newest; ++j) {
+          if (j->second.complete()) ++s.dropped;
+          else ++s.incomplete;
+          status_.add_dropped();
+        }
         pending_.erase(pending_.begin(), newest);
         it = pending_.begin();
       }

@@ -55,6 +55,7 @@ struct GazeSummary {
   uint64_t commands = 0;         ///< HeadCommands published
   uint64_t transitions = 0;
   uint64_t intrusions = 0;       ///< ZONE_INTRUSION events seen
+  uint64_t unknown_intruders = 0;  ///< intrusions naming a track not in their stamp's track list (ignored)
   double first_cue_s = -1;       ///< stamp of the first frame with an intruder [s]
   double first_fixation_s = -1;  ///< stamp of the first Fixation → Pursuit [s]
   double last_depth_m = 0;

@@ -161,7 +161,8 @@ std::string format_summary(const NavSummary& s) {
   std::ostringstream out;
   out << "argus-nav: " << s.frames << " frames answered in " << fixed(s.elapsed_s, 1) << " s, " << s.junctions
       << " junction decisions, " << s.bad_frames << " bad frames, " << s.bad_states << " bad states, " << s.unmatched
-      << " frames without their state; phase at the end: " << s.phase << "\n";
+      << " frames without their state, " << s.without_camera << " frames before any camera_info; phase at the end: "
+      << s.phase << "\n";
   if (!s.outcome.empty()) out << "  " << s.outcome << "\n";
   return out.str();
 }
@@ -283,6 +284,8 @@ uint32_t NavNode::handle(const msg::Image& image, const msg::VehicleState& state
   VehicleView view;
   if (!view_of(state, view)) {
     ++s.bad_states;
+    ARGUS_WARN("frame " << image.header().seq() << " at t = " << fixed(time::ns_to_s(stamp), 3)
+                        << " s: its vehicle state has NaN/Inf values: answered with hold");
     return answer_hold(stamp, "the vehicle state has NaN/Inf values: holding");
   }
   last_view_ = view;
@@ -293,6 +296,16 @@ uint32_t NavNode::handle(const msg::Image& image, const msg::VehicleState& state
     ++s.bad_frames;
     ARGUS_WARN("frame " << image.header().seq() << ": " << error);
     return answer_hold(stamp, "bad frame: " + error);
+  }
+  // The strategies read pixels with the camera model of camera_info (focal length, centre,
+  // the sensors' directions): a frame of another size would be read with the wrong one.
+  if (camera_ && (frame.cols != camera_->width_px || frame.rows != camera_->height_px)) {
+    ++s.bad_frames;
+    const std::string why = "the frame is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                            " px but camera_info on '" + cfg_.camera_info_topic() + "' says " +
+                            std::to_string(camera_->width_px) + "x" + std::to_string(camera_->height_px);
+    ARGUS_WARN("frame " << image.header().seq() << ": " << why << ": answered with hold");
+    return answer_hold(stamp, why);
   }
   diag_msg_.position_m(vec(view.position_m.x(), view.position_m.y(), view.position_m.z()));
   diag_msg_.yaw_rad(view.yaw_rad);
@@ -399,29 +412,35 @@ NavSummary NavNode::run() {
   msg::CameraInfo info;
   msg::Image image;
   bool running = false;
+  // A camera_info: the camera model of the frames (and, once, the mount; see below).
+  const auto on_info = [&](const msg::CameraInfo& m) {
+    if (m.fx_px() > 0 && std::isfinite(m.fx_px()) && std::isfinite(m.fy_px())) {
+      ForwardCamera c;
+      c.width_px = static_cast<int>(m.width_px());
+      c.height_px = static_cast<int>(m.height_px());
+      c.fx = m.fx_px();
+      c.fy = m.fy_px();
+      c.cx = m.cx_px();
+      c.cy = m.cy_px();
+      if (camera_) {
+        c.mount_forward_m = camera_->mount_forward_m;
+        c.pitch_down_rad = camera_->pitch_down_rad;
+      }
+      camera_ = c;
+      if (!mount_known_) mount_info_ = m;
+    } else {
+      status_.add_input_error();
+      ARGUS_WARN("camera_info at t = " << fixed(time::ns_to_s(m.header().stamp_ns()), 3) << " s has fx " << m.fx_px()
+                                       << ", fy " << m.fy_px() << " px: ignored");
+    }
+  };
   while (!shutdown_.requested()) {
     while (state_reader_.take(state)) {
       states_[state.header().stamp_ns()] = state;
       status_.add_in();
     }
     while (states_.size() > 512) states_.erase(states_.begin());
-    while (info_reader_.take(info)) {
-      if (info.fx_px() > 0 && std::isfinite(info.fx_px()) && std::isfinite(info.fy_px())) {
-        ForwardCamera c;
-        c.width_px = static_cast<int>(info.width_px());
-        c.height_px = static_cast<int>(info.height_px());
-        c.fx = info.fx_px();
-        c.fy = info.fy_px();
-        c.cx = info.cx_px();
-        c.cy = info.cy_px();
-        if (camera_) {
-          c.mount_forward_m = camera_->mount_forward_m;
-          c.pitch_down_rad = camera_->pitch_down_rad;
-        }
-        camera_ = c;
-        if (!mount_known_) mount_info_ = info;
-      }
-    }
+    while (info_reader_.take(info)) on_info(info);
     // The mount once, from the first camera_info whose state is here (same stamp).
     if (!mount_known_ && mount_info_ && camera_) {
       const auto st = states_.find(mount_info_->header().stamp_ns());
@@ -441,6 +460,8 @@ NavSummary NavNode::run() {
         states_[state.header().stamp_ns()] = state;
         status_.add_in();
       }
+    } else if (!pending_.empty() && !camera_) {
+      if (info_reader_.take(info, nullptr, std::chrono::milliseconds(20))) on_info(info);
     }
     while (image_reader_.take(image, nullptr, std::chrono::milliseconds(pending_.empty() ? 20 : 0))) {
       status_.add_in();
@@ -456,7 +477,20 @@ NavSummary NavNode::run() {
       const int64_t stamp = front.header().stamp_ns();
       const auto it = states_.find(stamp);
       uint32_t outputs = 0;
-      if (it != states_.end() && camera_) {
+      if (it != states_.end() && !camera_) {
+        // Its state is here but no camera model yet: the camera sends camera_info with every
+        // frame, so it is a moment late, or it never comes (a wrong topic). Not for ever: a
+        // lockstep master waits for this frame's answer.
+        const auto now = std::chrono::steady_clock::now();
+        if (!waiting_for_camera_since_) waiting_for_camera_since_ = now;
+        if (now - *waiting_for_camera_since_ < std::chrono::duration<double>(cfg_.camera_info_timeout_s())) break;
+        ++s.without_camera;
+        ARGUS_WARN("frame " << front.header().seq() << " at t = " << fixed(time::ns_to_s(stamp), 3)
+                            << " s: no camera_info on '" << cfg_.camera_info_topic() << "' after "
+                            << cfg_.camera_info_timeout_s() << " s: answered with hold");
+        outputs = answer_hold(stamp, "no camera_info on '" + cfg_.camera_info_topic() + "' yet");
+        states_.erase(states_.begin(), std::next(it));
+      } else if (it != states_.end()) {
         outputs = handle(front, it->second, s);
         states_.erase(states_.begin(), std::next(it));  // frames come in stamp order
       } else if (pending_.size() > cfg_.max_pending_frames()) {
@@ -469,6 +503,7 @@ NavSummary NavNode::run() {
       }
       steps_.done(stamp, outputs);
       pending_.pop_front();
+      waiting_for_camera_since_.reset();  // the next frame waits afresh
     }
   }
   s.phase = phase_name(mission_.phase());

@@ -11,6 +11,7 @@
 // A frame whose state has not arrived yet waits (bounded); a corrupt frame or a NaN state is
 // counted and answered with a hold command, never a crash.
 
+#include <chrono>
 #include <deque>
 #include <map>
 #include <memory>
@@ -51,6 +52,7 @@ struct NavSummary {
   uint64_t bad_frames = 0;      ///< undecodable frames (answered with hold)
   uint64_t bad_states = 0;      ///< NaN/Inf states (their frames answered with hold)
   uint64_t unmatched = 0;       ///< frames dropped: no state of their stamp arrived
+  uint64_t without_camera = 0;  ///< frames answered with hold: no camera_info had arrived yet
   uint64_t junctions = 0;       ///< junction decisions (flow_junction)
   std::string phase;            ///< the mission phase at the end
   std::string outcome;          ///< "goal reached at (x, y), 0.12 m from the goal", ...
@@ -92,6 +94,8 @@ class NavNode {
   dds::StepReporter steps_;
   std::map<int64_t, msg::VehicleState> states_;  // by stamp, the recent ones
   std::deque<msg::Image> pending_;               // frames waiting for their state
+  // Since when the oldest frame, its state there, has waited for a first camera_info.
+  std::optional<std::chrono::steady_clock::time_point> waiting_for_camera_since_;
   msg::NavCommand command_msg_;
   msg::NavDiagnostics diag_msg_;
   VehicleView last_view_{};

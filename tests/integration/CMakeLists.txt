@@ -27,8 +27,8 @@ argus_add_gtest(NAME simulation_integration_test SOURCES simulation_test.cpp
   LIBS argus_test_support argus_dds argus_msgs argus_convert LABELS integration)
 add_dependencies(simulation_integration_test argus argus-dynamics argus-camera argus-record)
 
-argus_add_gtest(NAME uav_mission_integration_test SOURCES uav_mission_test.cpp
-  LIBS argus_test_support argus_dds argus_msgs LABELS integration)
+argus_add_gtest(NAME uav_mission_integration_test SOURCES uav_mission_test.cpp nav_node_test.cpp
+  LIBS argus_test_support argus_dds argus_msgs argus_convert LABELS integration)
 add_dependencies(uav_mission_integration_test argus argus-dynamics argus-camera argus-record argus-nav)
 
 argus_add_gtest(NAME surveillance_integration_test SOURCES surveillance_test.cpp
@@ -37,8 +37,8 @@ add_dependencies(surveillance_integration_test argus argus-camera argus-surveill
 target_compile_definitions(surveillance_integration_test PRIVATE
   OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
 
-argus_add_gtest(NAME gaze_integration_test SOURCES gaze_test.cpp
-  LIBS argus_test_support argus_dds argus_msgs argus_config argus_world LABELS integration)
+argus_add_gtest(NAME gaze_integration_test SOURCES gaze_test.cpp gaze_node_test.cpp
+  LIBS argus_test_support argus_dds argus_msgs argus_config argus_world argus_convert gaze_config LABELS integration)
 add_dependencies(gaze_integration_test argus argus-dynamics argus-camera argus-surveillance argus-gaze argus-record)
 
 # DDS Security (issue 11): keystore by deploy/security/make_keystore.sh, scenarios encrypted.

@@ -72,8 +72,8 @@ TEST(Launch, SigintStopsEverythingCleanly) {
 }
 
 TEST(Launch, ReadinessTimeoutIsReportedClearly) {
-  // The probe must have made its participant (and its /dev/shm files, which expect_clean
-  // checks the launcher saw) before the timeout: 1 s, longer under a sanitizer.
+  // 1 s (longer under a sanitizer). On a loaded machine the probe may not even have made its
+  // participant by then, so the launcher may rightly have seen no /dev/shm file of it.
   const std::string timeout = std::to_string(kSanitizerSlowdown);
   const std::string manifest =
       "process {\n"
@@ -90,7 +90,7 @@ TEST(Launch, ReadinessTimeoutIsReportedClearly) {
                             "'nobody/publishes/this')"),
             std::string::npos)
       << s.output();
-  s.expect_clean();
+  s.expect_clean(/*dds_ran=*/false);
 }
 
 TEST(Launch, CrashedChildIsNoticedRestartedAndTheOthersKeepRunning) {
@@ -104,10 +104,13 @@ TEST(Launch, CrashedChildIsNoticedRestartedAndTheOthersKeepRunning) {
   const auto camera = s.pid_of("camera");
   const auto probe = s.pid_of("probe");
   ASSERT_TRUE(camera && probe);
-  // Let the launcher see the camera's shared memory before it dies.
-  std::this_thread::sleep_for(600ms);
+  // The camera's shared memory as it streams (the probe is ready: the first image went out);
+  // then the launcher, which looks every 250 ms, must have seen it before the camera dies:
+  // three of its scans. (Not through a participant of the test: it would share the segments
+  // of the process about to be killed.)
   const auto shm_before = launch::mapped_shm_files(*camera);
   ASSERT_FALSE(shm_before.empty());
+  std::this_thread::sleep_for(750ms);
 
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(::kill(*camera, SIGKILL), 0);

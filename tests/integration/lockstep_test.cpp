@@ -57,6 +57,10 @@ PipelineRun run_pipeline(const std::string& input, const std::string& topic, boo
                                  "--output", out_topic, "--work-ms", std::to_string(work_ms)};
   if (lockstep) targs.push_back("--lockstep");
   Process transform(binary_path("argus-test-transform"), targs);
+  // The recorder makes its reader when it sees the transform's (volatile) writer: play must not
+  // start before, or the first outputs go out before the recorder listens.
+  EXPECT_TRUE(eventually([&] { return rec.err().find("recording '" + out_topic + "'") != std::string::npos; }, 30s))
+      << rec.err() << transform.err();
   std::vector<std::string> pargs{input, "--domain", d.str(), "--topics", topic, "--delay", "1"};
   if (lockstep) {
     pargs.insert(pargs.end(), {"--lockstep", "transform"});
@@ -149,7 +153,12 @@ TEST(PlaybackControl, StartPausedStepsThenResumes) {
       if (reader.take(s, nullptr, 20ms)) ++got;
     }
   };
-  take_for(1500ms);
+  // The three stepped samples arrive (however loaded the machine), then nothing more.
+  ASSERT_TRUE(eventually([&] {
+    while (reader.take(s)) ++got;
+    return got >= 3;
+  }, 20s)) << got << "\n" << play.err();
+  take_for(500ms);
   EXPECT_EQ(got, 3) << play.err();
   play.write_stdin("bogus\n");
   play.write_stdin("resume\n");

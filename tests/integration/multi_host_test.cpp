@@ -86,7 +86,18 @@ void run_across_hosts(bool discovery_server) {
               env);
   ASSERT_EQ(cam.wait(90s), 0) << cam.err() << cam.out() << "\nrecorder:\n" << rec.err() << "\ntracker:\n" << tracker.err();
   EXPECT_NE(cam.out().find("published " + std::to_string(kFrames) + " frames"), std::string::npos) << cam.out();
-  std::this_thread::sleep_for(1500ms);  // the last frames and tracks arrive
+  // The last frames and track lists reach the recorder: read from its file as it is written
+  // (chunks are flushed every 0.5 s), not waited for by a fixed time.
+  const auto recorded = [&](const std::string& topic) -> int64_t {
+    try {
+      return bag_counts(file).topics[topic].messages;
+    } catch (const std::exception&) {
+      return 0;  // the first chunk is not written yet
+    }
+  };
+  EXPECT_TRUE(eventually([&] { return recorded("camera/image") >= kFrames && recorded("surveillance/tracks") >= kFrames; },
+                         30s))
+      << "images " << recorded("camera/image") << ", track lists " << recorded("surveillance/tracks");
   const uint64_t tx = hosts->tx_bytes(0) - tx_before;
   tracker.signal(SIGINT);
   rec.signal(SIGINT);

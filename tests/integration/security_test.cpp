@@ -119,9 +119,11 @@ class Security : public ::testing::Test {
     return o;
   }
 
-  // Images received on camera/image within `window`.
-  static size_t images_received(dds::Participant& p, std::chrono::milliseconds window) {
+  // Images received on camera/image within `window`; with `after_match`, the window opens once
+  // the reader has matched the camera (the secure handshake takes its time on a loaded machine).
+  static size_t images_received(dds::Participant& p, std::chrono::milliseconds window, bool after_match = false) {
     dds::Reader<msg::ImagePubSubType> reader(p, topics::kCameraImage, qos::kImageStream, dds::ReaderOptions{64});
+    if (after_match && !reader.wait_for_matched(1, 60s)) return 0;
     size_t n = 0;
     msg::Image m;
     const auto end = std::chrono::steady_clock::now() + window;
@@ -145,14 +147,16 @@ class Security : public ::testing::Test {
     const auto env = [&](const std::string& id) {
       return secure ? secure_env(*keystore_, id) : std::map<std::string, std::string>{};
     };
-    LeakWatch watch(kMarker);
+    LeakWatch watch(kMarker, d.id());
     Process rec(binary_path("argus-record"),
                 {"--domain", d.str(), "-o", file, "--topics", topics::kCameraImage, "--set", "name=recorder",
                  "--set", "dds.participant_profile=" + profile},
                 env("recorder"));
+    watch.watch_process(rec.pid());
     EXPECT_TRUE(eventually([&] { return rec.err().find("recording to") != std::string::npos; }, 20s)) << rec.err();
     Process cam(binary_path("argus-camera"),
                 camera_args(d, profile, {"--frames", "60", "--wait-subscribers", "1"}), env("camera"));
+    watch.watch_process(cam.pid());
     EXPECT_EQ(cam.wait(60s), 0) << cam.err();
     std::this_thread::sleep_for(300ms);
     rec.signal(SIGINT);
@@ -222,7 +226,7 @@ TEST_F(Security, ForeignUnsecuredAndUnpermittedParticipantsReceiveNothing) {
   // The rightful identity receives (the camera runs and the reader works).
   {
     dds::Participant rightful(participant(d, *keystore_, "test"));
-    EXPECT_GT(images_received(rightful, 4s), 10u) << cam.err();
+    EXPECT_GT(images_received(rightful, 4s, true), 10u) << cam.err();
   }
   {
     dds::Participant foreign(participant(d, *foreign_, "test"));  // self-consistent, another CA

@@ -101,6 +101,15 @@ std::string replay_through_tracker(const std::string& recording) {
   EXPECT_TRUE(eventually([&] { return rec.err().find("recording to") != std::string::npos; }, 20s)) << rec.err();
   Process tracker(binary_path("argus-surveillance"),
                   {"--config", kScenario + "/surveillance.pbtxt", "--domain", d.str(), "--set", "dds.time_mode=LOCKSTEP"});
+  // The recorder makes its readers when it sees the tracker's writers, and those are volatile:
+  // play must not start before, or the first track lists go out before the recorder listens.
+  EXPECT_TRUE(eventually(
+      [&] {
+        return rec.err().find(std::string("recording '") + topics::kSurveillanceTracks + "'") != std::string::npos &&
+               rec.err().find(std::string("recording '") + topics::kSurveillanceZoneEvent + "'") != std::string::npos;
+      },
+      30s))
+      << rec.err() << tracker.err();
   Process play(binary_path("argus-play"), {recording, "--domain", d.str(), "--topics", topics::kCameraImage,
                                            "--lockstep", "surveillance", "--delay", "1"});
   EXPECT_EQ(play.wait(180s), 0) << play.err() << tracker.err();
@@ -143,7 +152,8 @@ TEST(SurveillanceNode, AnUnreadableFrameIsCountedAndSkipped) {
     dds::Writer<msg::ImagePubSubType> images(participant, topics::kCameraImage, qos::kLossless);
     dds::Reader<msg::TrackListPubSubType> tracks(participant, topics::kSurveillanceTracks, qos::kStateStream,
                                                  dds::ReaderOptions{16});
-    ASSERT_TRUE(eventually([&] { return images.matched() > 0; }, 20s));
+    ASSERT_TRUE(images.wait_for_matched(1, 20s));
+    ASSERT_TRUE(tracks.wait_for_matched(1, 20s));
     msg::Image bad;  // says 64x48 bgr8 but carries 10 bytes
     bad.width_px(64);
     bad.height_px(48);

@@ -7,31 +7,34 @@
 
 #include <atomic>
 #include <random>
+#include <stdexcept>
 
 namespace argus::test {
 
-uint32_t random_domain() {
-  std::random_device rd;
-  return 1 + rd() % 200;
-}
-
 namespace {
+constexpr uint32_t kDomains = 100;  // ids 1..100: see domain.hpp for why not more
+
 // Lock files live in one folder of their own; they stay (empty) for reuse: removing a file
-// that another process may be about to lock would break the exclusion.
+// that another process may be about to lock would break the exclusion. The folder is sticky
+// and world-writable, like /tmp, so that runs by different users share the exclusion; the
+// files are opened read-only (flock needs no write access) so any user can lock any of them.
 std::string lock_dir() {
   const std::string dir = "/tmp/argus-test-domains";
-  ::mkdir(dir.c_str(), 0777);
+  if (::mkdir(dir.c_str(), 01777) == 0) ::chmod(dir.c_str(), 01777);  // mkdir's mode is umasked
   return dir;
 }
 }  // namespace
 
 DomainLease::DomainLease() {
-  const uint32_t start = random_domain();
-  for (uint32_t i = 0; i < 200; ++i) {
-    const uint32_t id = 1 + (start - 1 + i) % 200;
-    const std::string path = lock_dir() + "/domain_" + std::to_string(id) + ".lock";
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  std::random_device rd;
+  const uint32_t start = 1 + rd() % kDomains;
+  const std::string dir = lock_dir();
+  for (uint32_t i = 0; i < kDomains; ++i) {
+    const uint32_t id = 1 + (start - 1 + i) % kDomains;
+    const std::string path = dir + "/domain_" + std::to_string(id) + ".lock";
+    int fd = ::open(path.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0444);
     if (fd < 0) continue;
+    ::fchmod(fd, 0444);
     if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
       id_ = id;
       fd_ = fd;
@@ -39,7 +42,8 @@ DomainLease::DomainLease() {
     }
     ::close(fd);
   }
-  id_ = start;  // every lock taken: share a domain rather than fail
+  throw std::runtime_error("DomainLease: all " + std::to_string(kDomains) + " test domains in " + dir +
+                           " are locked by other processes (a leak of test processes?)");
 }
 
 DomainLease::~DomainLease() {

@@ -7,11 +7,14 @@
 
 namespace argus::test {
 
-/// A random domain id in [1, 200] (Fast DDS cannot use ids above 232).
-[[nodiscard]] uint32_t random_domain();
-
-/// A domain id no other argus test on this host holds while this object lives: a random id
-/// in [1, 200] whose lock file (an flock in the temp folder) this process could take.
+/// A domain id no other argus test on this host holds while this object lives: an id in
+/// [1, 100] whose lock file (an flock in a shared temp folder) this process could take.
+///
+/// Why at most 100: a domain's RTPS ports are 7400 + 250 * id + offsets (RTPS 2.x §9.6.1.1).
+/// From id 102 on they fall inside the kernel's ephemeral port range (32768-60999 on Debian),
+/// where any process' outgoing socket (Fast DDS binds its send sockets to port 0) may already
+/// hold the port a participant needs; ids up to 100 keep every port below 32768.
+/// Throws when all 100 are taken (a leak of leases, not something to share silently).
 class DomainLease {
  public:
   DomainLease();

@@ -1,11 +1,14 @@
 #include "tests/support/leak_watch.hpp"
 
+#include "common/launch/shm_files.hpp"
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <linux/if_ether.h>
 #include <linux/if_packet.h>
 #include <net/if.h>
 #include <netinet/ip.h>
+#include <netinet/udp.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -14,6 +17,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -26,7 +30,10 @@ bool contains(const uint8_t* data, size_t size, const std::string& marker) {
 
 }  // namespace
 
-LeakWatch::LeakWatch(std::string marker) : marker_(std::move(marker)) {
+LeakWatch::LeakWatch(std::string marker, uint32_t domain_id)
+    : marker_(std::move(marker)),
+      first_port_(static_cast<uint16_t>(7400 + 250 * domain_id)),
+      last_port_(static_cast<uint16_t>(7400 + 250 * domain_id + 249)) {
   socket_ = ::socket(AF_PACKET, SOCK_RAW | SOCK_CLOEXEC, htons(ETH_P_ALL));
   if (socket_ < 0) {
     throw std::runtime_error(std::string("LeakWatch: cannot open a packet socket (needs root): ") +
@@ -55,6 +62,11 @@ LeakWatch::~LeakWatch() {
   ::close(socket_);
 }
 
+void LeakWatch::watch_process(pid_t pid) {
+  std::lock_guard<std::mutex> lock(hit_mutex_);
+  pids_.push_back(pid);
+}
+
 std::string LeakWatch::shm_hit_file() const {
   std::lock_guard<std::mutex> lock(hit_mutex_);
   return hit_file_;
@@ -71,6 +83,12 @@ void LeakWatch::sniff() {
     iphdr ip{};  // copied out: at offset 14 the header is not 4-byte aligned
     std::memcpy(&ip, buf.data() + 14, sizeof ip);
     if (ip.version != 4 || ip.protocol != IPPROTO_UDP) continue;
+    const size_t udp_at = 14 + 4 * static_cast<size_t>(ip.ihl);
+    if (size < udp_at + sizeof(udphdr)) continue;
+    udphdr udp{};
+    std::memcpy(&udp, buf.data() + udp_at, sizeof udp);
+    const uint16_t port = ntohs(udp.dest);
+    if (port < first_port_ || port > last_port_) continue;  // another domain's (another test's)
     ++udp_packets_;
     if (contains(buf.data(), size, marker_)) ++udp_hits_;
   }
@@ -93,9 +111,13 @@ bool LeakWatch::holds_marker(int fd) const {
 void LeakWatch::scan_shm() {
   namespace fs = std::filesystem;
   while (!stop_) {
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
-      const int fd = ::open(e.path().c_str(), O_RDONLY | O_CLOEXEC);
+    std::set<std::string> files;
+    {
+      std::lock_guard<std::mutex> lock(hit_mutex_);
+      for (const pid_t pid : pids_) files.merge(launch::mapped_shm_files(pid));
+    }
+    for (const std::string& file : files) {
+      const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
       if (fd < 0) continue;
       // read(), not mmap(): a mapping shows in /proc/<pid>/maps, and whoever looks there to see
       // whether a segment is still in use (the launcher, a test cleaning up after a kill -9,
@@ -104,7 +126,7 @@ void LeakWatch::scan_shm() {
       if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 && holds_marker(fd)) {
         ++shm_hits_;
         std::lock_guard<std::mutex> lock(hit_mutex_);
-        hit_file_ = e.path().filename().string();
+        hit_file_ = fs::path(file).filename().string();
       }
       ::close(fd);
     }

@@ -38,7 +38,8 @@ ParticipantOptions options(uint32_t domain, const std::string& name) {
 
 class RawRoundTrip : public ::testing::Test {
  protected:
-  uint32_t domain_ = argus::test::random_domain();
+  argus::test::DomainLease lease_;
+  uint32_t domain_ = lease_.id();
   std::string topic_ = argus::test::unique_name("raw_roundtrip");
 };
 

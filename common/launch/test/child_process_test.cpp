@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fstream>
 #include <thread>
 
 #include "common/launch/child_process.hpp"
@@ -32,7 +33,17 @@ TEST(ChildProcess, TerminateEscalatesToSigkill) {
   // A child that ignores SIGTERM is killed after the grace period.
   const SpawnSpec stubborn = command("/bin/sh", {"-c", "trap '' TERM; sleep 30"});
   const pid_t pid = spawn(stubborn);
-  std::this_thread::sleep_for(200ms);  // let the shell install its trap
+  // Wait until the shell has installed its trap: SIGTERM (bit 15) in its ignored set.
+  const auto ignores_term = [pid] {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(status, line)) {
+      if (line.rfind("SigIgn:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGTERM - 1)) & 1u;
+    }
+    return 0ull;
+  };
+  for (int i = 0; i < 1000 && ignores_term() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_NE(ignores_term(), 0u) << "the shell never ignored SIGTERM";
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(terminate(pid, 300ms), 128 + SIGKILL);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "services/replay/core/playback_control.hpp"
@@ -32,12 +33,17 @@ TEST(PlaybackControl, StepsReleaseExactlyNMessagesThenHold) {
   c.apply({ControlCommand::Kind::kStep, 2});
   EXPECT_TRUE(c.wait_turn(stop_fn).go);
   EXPECT_TRUE(c.wait_turn(stop_fn).go);
-  // The third waits until resumed from another thread.
+  // The third waits until resumed from another thread: the resume comes once the wait has
+  // begun (the wait asks `stop` as it waits), however late this thread gets there.
+  std::atomic<bool> waiting{false};
   std::thread resumer([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    while (!waiting.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     c.apply({ControlCommand::Kind::kResume, 1});
   });
-  const auto t = c.wait_turn(stop_fn);
+  const auto t = c.wait_turn([&] {
+    waiting = true;
+    return stop;
+  });
   resumer.join();
   EXPECT_TRUE(t.go);
   EXPECT_TRUE(t.was_waiting);
