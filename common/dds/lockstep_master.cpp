@@ -14,7 +14,8 @@ namespace argus::dds {
 
 LockstepMaster::LockstepMaster(Participant& participant, std::vector<std::string> services,
                                double timeout_s)
-    : gate_(std::move(services)),
+    : participant_(participant),
+      gate_(std::move(services)),
       timeout_s_(timeout_s),
       steps_(participant, topics::kStepDone, qos::kLossless, ReaderOptions{4096}),
       statuses_(participant, topics::kServiceStatus, qos::kStatus) {
@@ -57,13 +58,21 @@ std::string LockstepMaster::wait_ready(
     }
     // Their StepDone writers must have matched our reader too, or a first report is lost.
     const bool reports_matched = steps_.matched() >= static_cast<int>(gate_.services().size());
-    if (missing.empty() && reports_matched && (!also || also(ready))) return "";
+    // With DDS Security: every peer this participant has discovered is matched (a pair whose
+    // key material Fast DDS lost is re-created by the participant's match guard meanwhile;
+    // before step 0 nothing has been sent, so nothing is lost).
+    const size_t unmatched = participant_.unmatched_pairs();
+    if (missing.empty() && reports_matched && unmatched == 0 && (!also || also(ready))) return "";
     if (stop()) return "";
     if (std::chrono::steady_clock::now() >= deadline) {
       std::ostringstream why;
       for (const auto& s : missing) why << "lockstep service '" << s << "' never reported READY on system/status; ";
       if (missing.empty() && !reports_matched) why << "not every lockstep service's step reports were matched; ";
-      if (missing.empty() && reports_matched) why << "the lockstep services came up but their readers were not seen; ";
+      if (missing.empty() && reports_matched && unmatched > 0) {
+        why << unmatched << " discovered DDS Security endpoint pairs never matched (see the warnings above); ";
+      } else if (missing.empty() && reports_matched) {
+        why << "the lockstep services came up but their readers were not seen; ";
+      }
       why << "check the names (a service's `name`) and that the services run on this domain in "
              "LOCKSTEP mode";
       return why.str();

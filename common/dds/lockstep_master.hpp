@@ -50,6 +50,7 @@ class LockstepMaster {
   [[nodiscard]] double timeout_s() const { return timeout_s_; }
 
  private:
+  Participant& participant_;
   LockstepGate gate_;
   double timeout_s_;
   Reader<msg::StepDonePubSubType> steps_;

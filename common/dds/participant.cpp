@@ -1,18 +1,28 @@
 #include "common/dds/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <unistd.h>
 
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
+#include <thread>
 #include <typeinfo>
 
 #include "common/core/error.hpp"
 #include "common/core/install_paths.hpp"
 #include "common/core/log.hpp"
+#include "common/core/format.hpp"
+#include "common/dds/match_watch.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/reader.hpp"
 #include "common/dds/security.hpp"
@@ -125,6 +135,197 @@ std::string resolve_participant_profile(const std::string& configured) {
   return qos::kParticipant;
 }
 
+// ---------------------------------------------------------------------------------------
+// MatchGuard: DDS Security's discovered-but-unmatched endpoint pairs (issue 22 §2)
+
+namespace {
+namespace rtps = eprosima::fastrtps::rtps;
+
+template <typename T>
+std::string to_text(const T& value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+template <typename ProxyData>
+EndpointInfo remote_info(const ProxyData& d, bool writer) {
+  EndpointInfo e;
+  e.guid = to_text(d.guid());
+  e.participant = to_text(d.guid().guidPrefix);
+  e.topic = d.topicName().to_string();
+  e.type = d.typeName().to_string();
+  e.writer = writer;
+  e.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.durability = static_cast<int>(d.m_qos.m_durability.kind);
+  return e;
+}
+
+EndpointInfo local_info(fdds::DataWriter* w) {
+  EndpointInfo e;
+  e.guid = to_text(w->guid());
+  e.participant = to_text(w->guid().guidPrefix);
+  e.topic = w->get_topic()->get_name();
+  e.type = w->get_topic()->get_type_name();
+  e.writer = true;
+  const fdds::DataWriterQos qos = w->get_qos();
+  e.reliable = qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.durability = static_cast<int>(qos.durability().kind);
+  return e;
+}
+
+EndpointInfo local_info(fdds::DataReader* r) {
+  EndpointInfo e;
+  e.guid = to_text(r->guid());
+  e.participant = to_text(r->guid().guidPrefix);
+  e.topic = r->get_topicdescription()->get_name();
+  e.type = r->get_topicdescription()->get_type_name();
+  e.writer = false;
+  const fdds::DataReaderQos qos = r->get_qos();
+  e.reliable = qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.durability = static_cast<int>(qos.durability().kind);
+  return e;
+}
+
+constexpr int kMaxRecreations = 3;  // per endpoint: a pair that never matches is not re-made for ever
+}  // namespace
+
+// The participant's listener when security is on: records what discovery reports (and passes it
+// on to the listener the owner gave), learns the matches of the participant's endpoints, and
+// every 200 ms looks for pairs that stay unmatched (MatchWatch).
+class MatchGuard : public fdds::DomainParticipantListener {
+ public:
+  MatchGuard(fdds::DomainParticipantListener* forward, double bound_s, std::string name)
+      : forward_(forward),
+        watch_(std::chrono::duration_cast<MatchWatch::Clock::duration>(std::chrono::duration<double>(bound_s))),
+        name_(std::move(name)) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~MatchGuard() override {
+    {
+      std::lock_guard<std::mutex> lock(stop_mutex_);
+      stop_ = true;
+    }
+    stop_cv_.notify_all();
+    thread_.join();
+  }
+  MatchGuard(const MatchGuard&) = delete;
+  MatchGuard& operator=(const MatchGuard&) = delete;
+
+  void on_participant_discovery(fdds::DomainParticipant* p, rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = rtps::ParticipantDiscoveryInfo;
+    if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      std::lock_guard<std::mutex> lock(watch_mutex_);
+      watch_.participant_removed(to_text(info.info.m_guid.guidPrefix));
+    }
+    if (forward_ != nullptr) forward_->on_participant_discovery(p, std::move(info));
+  }
+  void on_publisher_discovery(fdds::DomainParticipant* p, rtps::WriterDiscoveryInfo&& info) override {
+    remote(remote_info(info.info, /*writer=*/true),
+           info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
+               info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER);
+    if (forward_ != nullptr) forward_->on_publisher_discovery(p, std::move(info));
+  }
+  void on_subscriber_discovery(fdds::DomainParticipant* p, rtps::ReaderDiscoveryInfo&& info) override {
+    remote(remote_info(info.info, /*writer=*/false),
+           info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
+               info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER);
+    if (forward_ != nullptr) forward_->on_subscriber_discovery(p, std::move(info));
+  }
+
+  void added(GuardedEndpoint* endpoint, const EndpointInfo& info) {
+    {
+      std::lock_guard<std::mutex> lock(registry_mutex_);
+      endpoints_[info.guid] = endpoint;
+    }
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_.local_added(info, MatchWatch::Clock::now());
+  }
+  void removed(GuardedEndpoint* endpoint) {
+    std::string guid;
+    {
+      // Waits for a re-creation of this endpoint in progress (run() holds the registry).
+      std::lock_guard<std::mutex> lock(registry_mutex_);
+      for (auto it = endpoints_.begin(); it != endpoints_.end(); ++it) {
+        if (it->second == endpoint) {
+          guid = it->first;
+          endpoints_.erase(it);
+          break;
+        }
+      }
+    }
+    if (guid.empty()) return;
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_.local_removed(guid);
+  }
+  /// During a re-creation, on the guard's thread (which holds the registry already); `info`
+  /// of the new DDS endpoint, nullptr when none could be made.
+  void replaced(const std::string& old_guid, GuardedEndpoint* endpoint, const EndpointInfo* info) {
+    endpoints_.erase(old_guid);
+    if (info != nullptr) endpoints_[info->guid] = endpoint;
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_.local_removed(old_guid);
+    if (info != nullptr) watch_.local_added(*info, MatchWatch::Clock::now());
+  }
+  void matched(const std::string& local, const std::string& remote, bool is_matched) {
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    watch_.on_match(local, remote, is_matched);
+  }
+
+  [[nodiscard]] uint64_t faults() const { return faults_.load(); }
+  [[nodiscard]] uint64_t recreated() const { return recreated_.load(); }
+  [[nodiscard]] size_t unmatched() const {
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    return watch_.unmatched();
+  }
+
+ private:
+  void remote(const EndpointInfo& info, bool present) {
+    std::lock_guard<std::mutex> lock(watch_mutex_);
+    if (present) watch_.remote_discovered(info, MatchWatch::Clock::now());
+    else watch_.remote_removed(info.guid);
+  }
+
+  void run() {
+    std::unique_lock<std::mutex> stop_lock(stop_mutex_);
+    while (!stop_cv_.wait_for(stop_lock, std::chrono::milliseconds(200), [this] { return stop_; })) {
+      std::vector<MatchWatch::Pending> late;
+      {
+        std::lock_guard<std::mutex> lock(watch_mutex_);
+        late = watch_.overdue(MatchWatch::Clock::now());
+      }
+      for (const auto& p : late) {
+        faults_.fetch_add(1);
+        const char* kind = p.local.writer ? "writer" : "reader";
+        std::lock_guard<std::mutex> lock(registry_mutex_);
+        const auto it = endpoints_.find(p.local.guid);
+        const bool recreated = it != endpoints_.end() && it->second->recreate_if_unused();
+        if (recreated) recreated_.fetch_add(1);
+        ARGUS_WARN("DDS Security: " << name_ << "'s " << kind << " on '" << p.local.topic << "' (" << p.local.guid
+                                    << ") has known the " << (p.remote.writer ? "writer " : "reader ") << p.remote.guid
+                                    << " for " << format::fixed(std::chrono::duration<double>(p.waited).count(), 1)
+                                    << " s and never matched it (Fast DDS 2.9.1 loses a pair's key material now "
+                                       "and then): "
+                                    << (recreated ? "re-created it"
+                                                  : "not re-created (it has carried samples already, or was re-made "
+                                                    "too often)"));
+      }
+    }
+  }
+
+  fdds::DomainParticipantListener* forward_;
+  mutable std::mutex watch_mutex_;
+  MatchWatch watch_;                                      // guarded by watch_mutex_
+  std::mutex registry_mutex_;
+  std::map<std::string, GuardedEndpoint*> endpoints_;    // guarded by registry_mutex_
+  std::string name_;
+  std::atomic<uint64_t> faults_{0}, recreated_{0};
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
+  bool stop_ = false;  // guarded by stop_mutex_
+  std::thread thread_;
+};
+
 Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
   const std::string profiles = resolve_profiles_file(options.profiles_file);
   set_fastdds_log_verbosity();
@@ -144,10 +345,15 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   qos.name(options.name);
   apply_discovery_server(qos, options.listener != nullptr);
   std::optional<SecurityFiles> security;
-  if (const auto keystore = resolve_keystore(options.security_keystore)) {
+  const auto keystore = resolve_keystore(options.security_keystore);
+  if (!keystore && (!options.secure_peers.empty() || std::getenv("ARGUS_DDS_PEERS") != nullptr)) {
+    ARGUS_WARN("secure peer hosts are named (ARGUS_DDS_PEERS or `peers`) but no DDS Security keystore: they are "
+               "not used; without security, discovery across hosts is by multicast or a discovery server");
+  }
+  if (keystore) {
     security = locate_security_files(*keystore, resolve_identity(options.security_identity, options.name));
     verify_security_files(*security);  // a clear error here instead of a participant that never matches
-    apply_security(*security, options.domain_id, qos);
+    apply_security(*security, options.domain_id, resolve_secure_peers(options.secure_peers), qos);
     security_identity_ = security->identity;
     // Two secure participants of one process (the recorder's, the launcher's) would hand each
     // other their handshake messages on the sender's thread, beside the receive thread, into
@@ -159,8 +365,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
       eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
     }
   }
-  participant_ = factory->create_participant(options.domain_id, qos, options.listener,
-                                             fdds::StatusMask::none());
+  fdds::DomainParticipantListener* listener = options.listener;
+  if (security) {
+    guard_ = std::make_unique<MatchGuard>(options.listener, options.secure_match_timeout_s, options.name);
+    listener = guard_.get();
+  }
+  participant_ = factory->create_participant(options.domain_id, qos, listener, fdds::StatusMask::none());
   if (participant_ == nullptr) {
     if (security) {
       throw runtime_error("cannot create a secure DDS participant on domain " +
@@ -185,9 +395,15 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
 Participant::~Participant() {
   // Writers and readers belong to their owners and are gone by now; topics, publisher and
   // subscriber go with the participant. Deleting it removes its /dev/shm segments and ports.
+  participant_->set_listener(nullptr);
+  guard_.reset();
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
+
+uint64_t Participant::match_faults() const { return guard_ ? guard_->faults() : 0; }
+uint64_t Participant::endpoints_recreated() const { return guard_ ? guard_->recreated() : 0; }
+size_t Participant::unmatched_pairs() const { return guard_ ? guard_->unmatched() : 0; }
 
 fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -262,14 +478,56 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic,
     throw runtime_error("cannot create a DDS writer on '" + topic + "' with profile '" + profile +
                         "'");
   }
+  guard_added();
+}
+
+void WriterBase::guard_added() {
+  if (MatchGuard* g = participant_.match_guard()) {
+    g->added(this, local_info(writer_));
+  }
 }
 
 WriterBase::~WriterBase() {
+  if (MatchGuard* g = participant_.match_guard()) g->removed(this);
   writer_->set_listener(nullptr);
   participant_.publisher()->delete_datawriter(writer_);
 }
 
+fdds::DataWriter* WriterBase::native() const {
+  std::lock_guard<std::mutex> lock(native_mutex_);
+  return writer_;
+}
+
+bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  std::lock_guard<std::mutex> lock(native_mutex_);
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+             static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000))) ==
+         ReturnCode_t::RETCODE_OK;
+}
+
+bool WriterBase::recreate_if_unused() {
+  std::lock_guard<std::mutex> lock(native_mutex_);
+  if (written_.load() > 0 || failed_.load() > 0 || recreations_ >= kMaxRecreations) return false;
+  // The new one first (the old one stays if that fails), with the old one's topic and QoS.
+  writer_->set_listener(nullptr);
+  fdds::DataWriter* fresh =
+      participant_.publisher()->create_datawriter(writer_->get_topic(), writer_->get_qos(), &listener_);
+  if (fresh == nullptr) {
+    writer_->set_listener(&listener_);
+    return false;
+  }
+  const std::string old_guid = to_text(writer_->guid());
+  participant_.publisher()->delete_datawriter(writer_);
+  writer_ = fresh;
+  ++recreations_;
+  const EndpointInfo info = local_info(writer_);
+  participant_.match_guard()->replaced(old_guid, this, &info);
+  return true;
+}
+
 bool WriterBase::write_sample(void* sample) {
+  std::lock_guard<std::mutex> lock(native_mutex_);
   if (writer_->write(sample)) {
     written_.fetch_add(1);
     return true;
@@ -288,8 +546,12 @@ bool WriterBase::wait_for_matched(int count, std::chrono::milliseconds timeout) 
   return matched_cv_.wait_for(lock, timeout, [&] { return matched_ >= count; });
 }
 
-void WriterBase::Listener::on_publication_matched(fdds::DataWriter*,
+void WriterBase::Listener::on_publication_matched(fdds::DataWriter* writer,
                                                   const fdds::PublicationMatchedStatus& status) {
+  if (MatchGuard* g = owner_->participant_.match_guard(); g != nullptr && status.current_count_change != 0) {
+    g->matched(to_text(writer->guid()), to_text(rtps::iHandle2GUID(status.last_subscription_handle)),
+               status.current_count_change > 0);
+  }
   {
     std::lock_guard<std::mutex> lock(owner_->mutex_);
     owner_->matched_ = status.current_count;
@@ -304,22 +566,66 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic,
                        fdds::TypeSupport type, const std::string& profile)
     : participant_(participant), topic_name_(topic), type_(std::move(type)), profile_(profile) {}
 
+fdds::DataReader* ReaderBase::create_native() {
+  fdds::Topic* t = participant_.topic(topic_name_, type_);
+  return participant_.subscriber()->create_datareader(t, participant_.reader_qos(profile_), &listener_);
+}
+
 void ReaderBase::start(DrainFn drain) {
   drain_ = drain;
-  fdds::Topic* t = participant_.topic(topic_name_, type_);
-  reader_ = participant_.subscriber()->create_datareader(t, participant_.reader_qos(profile_),
-                                                         &listener_);
+  {
+    std::lock_guard<std::mutex> lock(native_mutex_);
+    reader_ = create_native();
+  }
   if (reader_ == nullptr) {
     throw runtime_error("cannot create a DDS reader on '" + topic_name_ + "' with profile '" +
                         profile_ + "'");
   }
+  guard_added();
+}
+
+void ReaderBase::guard_added() {
+  if (MatchGuard* g = participant_.match_guard()) {
+    g->added(this, local_info(reader_));
+  }
 }
 
 void ReaderBase::stop() {
+  if (MatchGuard* g = participant_.match_guard()) g->removed(this);
+  std::lock_guard<std::mutex> lock(native_mutex_);
   if (reader_ == nullptr) return;
   reader_->set_listener(nullptr);
   participant_.subscriber()->delete_datareader(reader_);
   reader_ = nullptr;
+}
+
+fdds::DataReader* ReaderBase::native() const {
+  std::lock_guard<std::mutex> lock(native_mutex_);
+  return reader_;
+}
+
+bool ReaderBase::recreate_if_unused() {
+  std::lock_guard<std::mutex> lock(native_mutex_);
+  if (reader_ == nullptr || received_.load() > 0 || recreations_ >= kMaxRecreations) return false;
+  // The old one goes first: two readers of this queue would deliver every sample twice. It has
+  // received nothing, so nothing it held is lost.
+  const std::string old_guid = to_text(reader_->guid());
+  reader_->set_listener(nullptr);
+  participant_.subscriber()->delete_datareader(reader_);
+  {
+    std::lock_guard<std::mutex> match_lock(match_mutex_);
+    matched_ = 0;
+  }
+  reader_ = create_native();
+  ++recreations_;
+  if (reader_ == nullptr) {
+    ARGUS_ERROR("the DDS reader on '" << topic_name_ << "' could not be re-created: it receives nothing now");
+    participant_.match_guard()->replaced(old_guid, this, nullptr);
+    return false;
+  }
+  const EndpointInfo info = local_info(reader_);
+  participant_.match_guard()->replaced(old_guid, this, &info);
+  return true;
 }
 
 ReaderBase::~ReaderBase() { stop(); }
@@ -334,8 +640,12 @@ bool ReaderBase::wait_for_matched(int count, std::chrono::milliseconds timeout) 
   return matched_cv_.wait_for(lock, timeout, [&] { return matched_ >= count; });
 }
 
-void ReaderBase::Listener::on_subscription_matched(fdds::DataReader*,
+void ReaderBase::Listener::on_subscription_matched(fdds::DataReader* reader,
                                                    const fdds::SubscriptionMatchedStatus& s) {
+  if (MatchGuard* g = owner_->participant_.match_guard(); g != nullptr && s.current_count_change != 0) {
+    g->matched(to_text(reader->guid()), to_text(rtps::iHandle2GUID(s.last_publication_handle)),
+               s.current_count_change > 0);
+  }
   {
     std::lock_guard<std::mutex> lock(owner_->match_mutex_);
     owner_->matched_ = s.current_count;

@@ -13,9 +13,11 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace argus::dds {
 
@@ -42,7 +44,25 @@ struct ParticipantOptions {
   std::string security_keystore;
   /// Identity in the keystore; empty = ARGUS_SECURITY_IDENTITY, else `name`.
   std::string security_identity;
+  /// Other hosts a secure participant announces itself to (addresses or names); empty =
+  /// ARGUS_DDS_PEERS (common/dds/security.hpp, resolve_secure_peers).
+  std::vector<std::string> secure_peers;
+  /// DDS Security: a local endpoint that has discovered a compatible peer and not matched it
+  /// after this long is a fault (Fast DDS 2.9.1 can lose a pair's key material), logged with
+  /// both GUIDs, counted, and the endpoint re-created when it has carried no sample yet [s].
+  double secure_match_timeout_s = 5.0;
 };
+
+/// What a participant's match guard can ask of one of its endpoints (WriterBase, ReaderBase).
+class GuardedEndpoint {
+ public:
+  virtual ~GuardedEndpoint() = default;
+  /// Deletes and re-creates the DDS endpoint with the same QoS, if it has carried no sample yet
+  /// (nothing can be lost then). False when it has, or when re-creating failed.
+  virtual bool recreate_if_unused() = 0;
+};
+
+class MatchGuard;  // participant.cpp: DDS Security's discovered-but-unmatched pairs
 
 /// Domain id by precedence: the flag, then ARGUS_DOMAIN, then the config value. Throws a
 /// usage error for an ARGUS_DOMAIN that is not a number in [0, 232].
@@ -80,6 +100,17 @@ class Participant {
   [[nodiscard]] fdds::Publisher* publisher() const { return publisher_; }
   [[nodiscard]] fdds::Subscriber* subscriber() const { return subscriber_; }
 
+  /// DDS Security only (0 otherwise): pairs of this participant's endpoints with a discovered,
+  /// compatible peer that were not matched within secure_match_timeout_s, and the endpoints
+  /// re-created for it.
+  [[nodiscard]] uint64_t match_faults() const;
+  [[nodiscard]] uint64_t endpoints_recreated() const;
+  /// Compatible pairs of this participant's endpoints and discovered peers not matched now
+  /// (0 without security): a lockstep master starts only when there are none.
+  [[nodiscard]] size_t unmatched_pairs() const;
+  /// The match guard of a secure participant (nullptr otherwise), for its endpoints.
+  [[nodiscard]] MatchGuard* match_guard() const { return guard_.get(); }
+
  private:
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
@@ -90,6 +121,7 @@ class Participant {
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;      // guarded by mutex_
   std::map<std::string, fdds::TypeSupport> types_;  // guarded by mutex_
+  std::unique_ptr<MatchGuard> guard_;               // with DDS Security only
 };
 
 }  // namespace argus::dds

@@ -36,11 +36,11 @@ struct ReaderOptions {
 };
 
 /// The type-independent part of a reader (implemented in participant.cpp).
-class ReaderBase {
+class ReaderBase : public GuardedEndpoint {
  public:
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
-  virtual ~ReaderBase();
+  ~ReaderBase() override;
 
   [[nodiscard]] const std::string& topic_name() const { return topic_name_; }
   [[nodiscard]] int matched() const;
@@ -49,7 +49,9 @@ class ReaderBase {
   [[nodiscard]] uint64_t received() const { return received_.load(); }
   [[nodiscard]] uint64_t dropped() const { return dropped_.load(); }
   [[nodiscard]] uint64_t lost() const { return lost_.load(); }
-  [[nodiscard]] fdds::DataReader* native() const { return reader_; }
+  [[nodiscard]] fdds::DataReader* native() const;
+
+  bool recreate_if_unused() override;
 
  protected:
   ReaderBase(Participant& participant, const std::string& topic, fdds::TypeSupport type,
@@ -63,7 +65,8 @@ class ReaderBase {
   /// the DDS thread; a virtual call would read that pointer meanwhile (a data race, found by
   /// TSan in the launcher's first-sample readers).
   void start(DrainFn drain);
-  /// Stops callbacks and deletes the DataReader; the derived destructor calls it first.
+  /// Stops callbacks and deletes the DataReader (and leaves the match guard first, so that it
+  /// cannot re-create it meanwhile); the derived destructor calls it first.
   void stop();
 
   std::atomic<uint64_t> received_{0};
@@ -87,8 +90,13 @@ class ReaderBase {
   fdds::TypeSupport type_;
   std::string profile_;
   Listener listener_{this};
+  [[nodiscard]] fdds::DataReader* create_native();
+  void guard_added();
+
   DrainFn drain_ = nullptr;  // set before the DataReader exists
+  mutable std::mutex native_mutex_;  // guards reader_ against a re-creation by the match guard
   fdds::DataReader* reader_ = nullptr;
+  int recreations_ = 0;              // guarded by native_mutex_
   mutable std::mutex match_mutex_;
   mutable std::condition_variable matched_cv_;
   int matched_ = 0;  // guarded by match_mutex_

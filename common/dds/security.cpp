@@ -2,6 +2,9 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
 #include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
@@ -213,36 +216,93 @@ void verify_security_files(const SecurityFiles& f) {
   }
 }
 
-void single_port_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+std::vector<std::string> resolve_secure_peers(const std::vector<std::string>& configured) {
+  std::vector<std::string> entries = configured;
+  std::string origin = "the secure peers";
+  if (entries.empty()) {
+    const char* env = std::getenv("ARGUS_DDS_PEERS");
+    if (env == nullptr) return {};
+    origin = "ARGUS_DDS_PEERS";
+    std::string word;
+    for (const char c : std::string(env) + ",") {
+      if (c == ',' || c == ' ' || c == '\t') {
+        if (!word.empty()) entries.push_back(word);
+        word.clear();
+      } else {
+        word += c;
+      }
+    }
+  }
+  std::vector<std::string> out;
+  for (const std::string& e : entries) {
+    in_addr numeric{};
+    if (::inet_pton(AF_INET, e.c_str(), &numeric) == 1) {
+      out.push_back(e);
+      continue;
+    }
+    if (e.find_first_not_of("0123456789.") == std::string::npos) {
+      throw usage_error("security: '" + e + "' in " + origin + " is not an IPv4 address");
+    }
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    addrinfo* found = nullptr;
+    if (::getaddrinfo(e.c_str(), nullptr, &hints, &found) != 0 || found == nullptr) {
+      throw usage_error("security: '" + e + "' in " + origin +
+                        " is neither an IPv4 address nor a host name this host can resolve");
+    }
+    char text[INET_ADDRSTRLEN] = {};
+    ::inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+    ::freeaddrinfo(found);
+    out.emplace_back(text);
+  }
+  return out;
+}
+
+void single_port_secure_discovery(uint32_t domain_id, const std::vector<std::string>& peer_hosts,
+                                  eprosima::fastdds::dds::DomainParticipantQos& qos) {
   namespace frtps = eprosima::fastrtps::rtps;
   auto& builtin = qos.wire_protocol().builtin;
-  if (builtin.discovery_config.discoveryProtocol != frtps::DiscoveryProtocol_t::SIMPLE) return;
+  const auto peers_unused = [&](const char* why) {
+    if (!peer_hosts.empty()) ARGUS_WARN("DDS Security: the peer hosts (ARGUS_DDS_PEERS or `peers`) are not used: " << why);
+  };
+  if (builtin.discovery_config.discoveryProtocol != frtps::DiscoveryProtocol_t::SIMPLE) {
+    peers_unused("discovery goes through a discovery server");
+    return;
+  }
   if (!builtin.metatrafficUnicastLocatorList.empty() || !builtin.metatrafficMulticastLocatorList.empty() ||
       !builtin.initialPeersList.empty()) {
+    peers_unused("the DDS profile sets metatraffic locators or initial peers of its own");
     return;
   }
   frtps::Locator_t unicast;  // UDPv4, any address (the transport's interfaces), port 0: Fast DDS picks it
   builtin.metatrafficUnicastLocatorList.push_back(unicast);
-  for (uint32_t id = 0; id < static_cast<uint32_t>(kSecurePeerIds); ++id) {
-    frtps::Locator_t peer;
-    frtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
-    peer.port = qos.wire_protocol().port.getUnicastPort(domain_id, id);  // RTPS 2.2 §9.6.1.1
-    builtin.initialPeersList.push_back(peer);
+  std::vector<std::string> hosts{"127.0.0.1"};
+  hosts.insert(hosts.end(), peer_hosts.begin(), peer_hosts.end());
+  for (const std::string& host : hosts) {
+    for (uint32_t id = 0; id < static_cast<uint32_t>(kSecurePeerIds); ++id) {
+      frtps::Locator_t peer;
+      frtps::IPLocator::setIPv4(peer, host);
+      peer.port = qos.wire_protocol().port.getUnicastPort(domain_id, id);  // RTPS 2.2 §9.6.1.1
+      builtin.initialPeersList.push_back(peer);
+    }
   }
-  // A transport on other interfaces than loopback (the LAN profile): peers on other hosts are
-  // not among the initial peers, and nothing else would say so.
+  // A transport on other interfaces than loopback (the LAN profile) and no peer hosts named:
+  // peers on other hosts are not among the initial peers, and nothing else would say so.
+  if (!peer_hosts.empty()) return;
   for (const auto& t : qos.transport().user_transports) {
     const auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
     if (udp && udp->interfaceWhiteList != std::vector<std::string>{"127.0.0.1"}) {
       ARGUS_WARN("DDS Security: this participant discovers secure peers on this host only (one metatraffic "
-                 "port against a Fast DDS 2.9 race, see common/dds/security.hpp); across hosts use a profile "
-                 "with initial peers");
+                 "port against a Fast DDS 2.9 race, see common/dds/security.hpp); across hosts name the other "
+                 "hosts in ARGUS_DDS_PEERS or the manifest's `peers`");
       break;
     }
   }
 }
 
-void apply_security(const SecurityFiles& f, uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+void apply_security(const SecurityFiles& f, uint32_t domain_id, const std::vector<std::string>& peer_hosts,
+                    eprosima::fastdds::dds::DomainParticipantQos& qos) {
   auto& p = qos.properties().properties();
   const auto add = [&p](const std::string& name, const std::string& value) { p.emplace_back(name, value); };
   add("dds.sec.auth.plugin", "builtin.PKI-DH");
@@ -254,7 +314,7 @@ void apply_security(const SecurityFiles& f, uint32_t domain_id, eprosima::fastdd
   add("dds.sec.access.builtin.Access-Permissions.governance", file_uri(f.governance));
   add("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(f.permissions));
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-  single_port_secure_discovery(domain_id, qos);
+  single_port_secure_discovery(domain_id, peer_hosts, qos);
 }
 
 }  // namespace argus::dds

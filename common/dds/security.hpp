@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace argus::dds {
 
@@ -54,12 +55,19 @@ struct SecurityFiles {
 /// content, and the permissions name the certificate's subject.
 void verify_security_files(const SecurityFiles& files);
 
+/// The other hosts a secure participant announces itself to: `configured` if not empty, else
+/// ARGUS_DDS_PEERS (IPv4 addresses or host names, separated by commas or spaces; the launcher
+/// sets it from the manifest's `peers`). Names are resolved to IPv4 addresses here. Throws a
+/// usage error naming the entry that is neither (and where it came from).
+[[nodiscard]] std::vector<std::string> resolve_secure_peers(const std::vector<std::string>& configured);
+
 /// Adds the plugin properties for `files` to a participant QoS, and gives a participant with
 /// simple discovery one metatraffic port (see single_port_secure_discovery).
-void apply_security(const SecurityFiles& files, uint32_t domain_id,
+void apply_security(const SecurityFiles& files, uint32_t domain_id, const std::vector<std::string>& peer_hosts,
                     eprosima::fastdds::dds::DomainParticipantQos& qos);
 
-/// Participant ids of this host that a secure participant announces itself to (initial peers).
+/// Participant ids, on this host and on each peer host, that a secure participant announces
+/// itself to (initial peers).
 inline constexpr int kSecurePeerIds = 32;
 
 /// Fast DDS 2.9.1 matches the handshake endpoints of a newly discovered participant through
@@ -70,13 +78,15 @@ inline constexpr int kSecurePeerIds = 32;
 /// endpoints: that pair never authenticates and stays deaf for the whole run. With one
 /// metatraffic port there is one receive thread: a single UDP unicast locator (any address of
 /// the transport, port chosen by Fast DDS as usual), no multicast, and the discovery ports of
-/// participant ids 0..kSecurePeerIds-1 on 127.0.0.1 as initial peers (so secure participants
-/// find only those of this host). Only when the profile sets no metatraffic locators and no
+/// participant ids 0..kSecurePeerIds-1 on 127.0.0.1 and on every host of `peer_hosts` (IPv4
+/// addresses) as initial peers: secure participants find those of this host and of the hosts
+/// named, nothing else (no multicast). Only when the profile sets no metatraffic locators and no
 /// initial peers of its own, and discovery is SIMPLE (a discovery server has its own locators;
 /// Fast DDS 2.9's server and client discovery never start the security handshake at all).
 /// The other way in, a sibling participant of the same process handing over its handshake
 /// messages on its own thread, is closed by Participant (intra-process delivery of user data
 /// only, when security is on).
-void single_port_secure_discovery(uint32_t domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos);
+void single_port_secure_discovery(uint32_t domain_id, const std::vector<std::string>& peer_hosts,
+                                  eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 }  // namespace argus::dds

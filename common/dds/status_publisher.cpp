@@ -14,7 +14,8 @@ namespace argus::dds {
 
 StatusPublisher::StatusPublisher(Participant& participant, const std::string& service,
                                  double period_s)
-    : writer_(participant, topics::kServiceStatus, qos::kStatus),
+    : participant_(participant),
+      writer_(participant, topics::kServiceStatus, qos::kStatus),
       service_(service),
       period_ns_(time::s_to_ns(period_s)) {
   status_.service(service_);
@@ -90,6 +91,8 @@ void StatusPublisher::publish_locked() {
   status_.input_errors(input_errors_.load());
   status_.dropped(dropped_.load());
   status_.clock_steps(clock_steps_.load());
+  status_.match_faults(participant_.match_faults());
+  status_.endpoints_recreated(participant_.endpoints_recreated());
   writer_.write(status_);
   status_.header().seq(status_.header().seq() + 1);
 }

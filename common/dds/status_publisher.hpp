@@ -42,6 +42,7 @@ class StatusPublisher {
   void run();
   void publish_locked();
 
+  Participant& participant_;  // its match faults are counted in the status
   Writer<msg::ServiceStatusPubSubType> writer_;
   std::string service_;
   int64_t period_ns_;

@@ -15,11 +15,11 @@
 namespace argus::dds {
 
 /// The type-independent part of a writer (implemented in participant.cpp).
-class WriterBase {
+class WriterBase : public GuardedEndpoint {
  public:
   WriterBase(const WriterBase&) = delete;
   WriterBase& operator=(const WriterBase&) = delete;
-  virtual ~WriterBase();
+  ~WriterBase() override;
 
   [[nodiscard]] const std::string& topic_name() const { return topic_name_; }
   /// Readers matched right now.
@@ -29,7 +29,12 @@ class WriterBase {
   /// Samples written and samples that failed to be written since creation.
   [[nodiscard]] uint64_t written() const { return written_.load(); }
   [[nodiscard]] uint64_t failed() const { return failed_.load(); }
-  [[nodiscard]] fdds::DataWriter* native() const { return writer_; }
+  /// Blocks until every matched reader has acknowledged what was written, or `timeout` passes.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
+  /// The DataWriter now (a secure participant's match guard may re-create an unused one).
+  [[nodiscard]] fdds::DataWriter* native() const;
+
+  bool recreate_if_unused() override;
 
  protected:
   WriterBase(Participant& participant, const std::string& topic, fdds::TypeSupport type,
@@ -48,10 +53,14 @@ class WriterBase {
     WriterBase* owner_;
   };
 
+  void guard_added();
+
   Participant& participant_;
   std::string topic_name_;
   Listener listener_{this};
+  mutable std::mutex native_mutex_;  // guards writer_: written from the service thread, re-created by the guard
   fdds::DataWriter* writer_ = nullptr;
+  int recreations_ = 0;              // guarded by native_mutex_
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
   int matched_ = 0;  // guarded by mutex_

@@ -84,13 +84,13 @@ std::string ready_rule_text(const ProcessPlan& p) {
 // The launcher's view of DDS: service status of every process and first samples on topics.
 class ReadinessWatch {
  public:
-  ReadinessWatch(uint32_t domain, const std::string& keystore)
-      : status_participant_(options(domain, "argus-launch", keystore, &monitor_)),
+  ReadinessWatch(uint32_t domain, const std::string& keystore, const std::vector<std::string>& peers)
+      : status_participant_(options(domain, "argus-launch", keystore, peers, &monitor_)),
         status_(status_participant_, topics::kServiceStatus, qos::kStatus,
                 dds::ReaderOptions{1024}),
         // Raw readers use a participant of their own (a type name has one serializer per
         // participant, and system/status is read typed above).
-        raw_participant_(options(domain, "argus-launch-probe", keystore, nullptr)) {}
+        raw_participant_(options(domain, "argus-launch-probe", keystore, peers, nullptr)) {}
 
   // READY (or later) reported by the process `name` with this pid.
   bool status_ready(const std::string& name, pid_t pid) {
@@ -119,13 +119,14 @@ class ReadinessWatch {
   }
 
  private:
-  static dds::ParticipantOptions options(uint32_t domain, const std::string& name,
-                                         const std::string& keystore, dds::DiscoveryMonitor* listener) {
+  static dds::ParticipantOptions options(uint32_t domain, const std::string& name, const std::string& keystore,
+                                         const std::vector<std::string>& peers, dds::DiscoveryMonitor* listener) {
     dds::ParticipantOptions o;
     o.domain_id = domain;
     o.name = name;
     o.listener = listener;
     o.security_keystore = keystore;
+    o.secure_peers = peers;
     o.security_identity = kLauncherIdentity;
     // UDP only: the launcher must outlive any child, also one killed inside a Fast DDS
     // shared-memory lock (see the profile's comment).
@@ -161,7 +162,7 @@ int Launcher::run(app::ShutdownSignal& shutdown) {
       std::to_string(plan_.processes.size()) + " processes on DDS domain " +
       std::to_string(plan_.domain_id) + "; run folder " + run_dir_);
 
-  auto watch = std::make_unique<ReadinessWatch>(plan_.domain_id, plan_.keystore);
+  auto watch = std::make_unique<ReadinessWatch>(plan_.domain_id, plan_.keystore, plan_.peers);
   std::vector<Child> children(plan_.processes.size());
   std::map<std::string, Child*> by_name;
   for (size_t i = 0; i < children.size(); ++i) {
@@ -194,6 +195,11 @@ int Launcher::run(app::ShutdownSignal& shutdown) {
     if (!plan_.keystore.empty()) {
       spec.env["ARGUS_SECURITY_KEYSTORE"] = plan_.keystore;
       spec.env["ARGUS_SECURITY_IDENTITY"] = p.name;
+      if (!plan_.peers.empty()) {
+        std::string peers;
+        for (const auto& h : plan_.peers) peers += (peers.empty() ? "" : ",") + h;
+        spec.env["ARGUS_DDS_PEERS"] = peers;
+      }
     }
     spec.stdout_fd = fds[1];
     spec.stderr_fd = fds[1];

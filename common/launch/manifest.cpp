@@ -187,6 +187,17 @@ LaunchPlan load_plan(const std::string& manifest_path, const LaunchOverrides& ov
     cfg.check(missing.empty(), "keystore",
               "keystore '" + plan.keystore + "' lacks the identities" + missing + ": add them with " + make + missing);
   }
+  if (m.peers_size() > 0) {
+    cfg.check(keystore.has_value(), "peers", "peers name the other hosts of a secure deployment: set a keystore too");
+    for (int i = 0; i < m.peers_size(); ++i) {
+      try {
+        (void)dds::resolve_secure_peers({m.peers(i)});  // a wrong entry named here, before anything starts
+      } catch (const Error& e) {
+        cfg.check(false, "peers[" + std::to_string(i) + "]", e.what());
+      }
+    }
+    plan.peers.assign(m.peers().begin(), m.peers().end());
+  }
   return plan;
 }
 

@@ -38,6 +38,9 @@ struct LaunchPlan {
   std::vector<ProcessPlan> processes;  ///< in start order (dependencies first)
   /// DDS Security keystore (absolute), empty when off; identities checked to exist.
   std::string keystore;
+  /// Other hosts of a secure deployment (the manifest's `peers`, checked); empty: this host only
+  /// (or ARGUS_DDS_PEERS, which every process reads itself).
+  std::vector<std::string> peers;
 };
 
 /// Identity of the launcher's own participants in a keystore.

@@ -318,18 +318,19 @@ uint32_t GazeNode::handle(int64_t stamp, Parts& parts, GazeSummary& s) {
                                         << (frame.left.empty() ? "left: " + left_error : "right: " + right_error));
     } else {
       frame.head = from_msg(*parts.head);
-      const msg::HeadState& h = *parts.head;
-      if (!std::isfinite(h.pan_rad()) || !std::isfinite(h.tilt_rad()) || !std::isfinite(h.vergence_left_rad()) ||
-          !std::isfinite(h.vergence_right_rad())) {
-        ARGUS_WARN("stereo frame at t = " << fixed(time::ns_to_s(stamp), 3)
-                                          << " s skipped: its head state has NaN/Inf joints; the last command held");
-      }
       frame.left_camera = intrinsics_of(*parts.left_info);
       frame.right_camera = intrinsics_of(*parts.right_info);
       check_geometry(*parts.head);
       try {
         out = tracker_.step(frame);
         stepped = true;
+        if (!out.status.frame_ok) {
+          // The core's input check (GazeTracker::step): images, head state, lens, intrinsics.
+          ARGUS_WARN("stereo frame at t = " << fixed(time::ns_to_s(stamp), 3)
+                                            << " s skipped: the tracker refused its input (images of another size or "
+                                               "too small, or NaN/Inf in the head state, lens or camera_info); the "
+                                               "last command held");
+        }
       } catch (const cv::Exception& e) {
         // Design rule 5: input OpenCV cannot process is a bad frame, not a crash.
         ARGUS_WARN("stereo frame at t = " << fixed(time::ns_to_s(stamp), 3) << " s skipped: " << e.what());
@@ -450,8 +451,8 @@ GazeSummary GazeNode::run() {
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, "stop signal");
   // Let reliable readers (the recorder, the plant) fetch the last outputs before the writers go.
-  (void)command_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-  (void)status_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  (void)command_writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
+  (void)status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
   return s;
 }
 

@@ -333,10 +333,13 @@ RunSummary CameraNode::run_driven() {
   RunSummary s;
   const bool lockstep = cfg_.dds().time_mode() == config::LOCKSTEP;
   if (cfg_.wait_for_subscribers() > 0) {
-    // Before READY: a lockstep master starts on READY, and the first frame must find them.
+    // Before READY: a lockstep master starts on READY, and the first frame must find them
+    // (on both eyes' images when there are two).
     const int want = static_cast<int>(cfg_.wait_for_subscribers());
-    ARGUS_INFO("waiting for " << want << " subscriber(s) on '" << cfg_.image_topic() << "'");
-    while (!shutdown_.requested() && !image_writer_.wait_for_matched(want, std::chrono::milliseconds(100))) {
+    ARGUS_INFO("waiting for " << want << " subscriber(s) on '" << cfg_.image_topic() << "'"
+                              << (right_image_writer_ ? " and on the right eye's" : ""));
+    while (!shutdown_.requested() && !(image_writer_.wait_for_matched(want, std::chrono::milliseconds(100)) &&
+                                       (!right_image_writer_ || right_image_writer_->matched() >= want))) {
     }
   }
   status_.set_state(msg::SERVICE_READY, head_reader_ ? "waiting for head states" : "waiting for vehicle states");
@@ -406,11 +409,11 @@ RunSummary CameraNode::run_driven() {
   s.ended_by_signal = shutdown_.signal_number() != 0;
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, s.ended_by_signal ? "stop signal" : "done");
-  image_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
-  info_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  image_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+  info_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
   if (right_image_writer_) {
-    right_image_writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
-    right_info_writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+    right_image_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+    right_info_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
   }
   return s;
 }
@@ -484,8 +487,7 @@ RunSummary CameraNode::run() {
       // The writer may see the match before the reader does (notes: 15-110 ms apart); frames
       // sent in between would be overwritten in the keep-last history before the reader
       // asks for them. Hold until the first frame is acknowledged, then stream.
-      if (!image_writer_.native()->wait_for_acknowledgments(
-              eprosima::fastrtps::Duration_t(5, 0))) {
+      if (!image_writer_.wait_for_acknowledgments(std::chrono::milliseconds(5000))) {
         ARGUS_WARN("the first frame was not acknowledged within 5 s; streaming anyway");
       }
     }
@@ -499,8 +501,8 @@ RunSummary CameraNode::run() {
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, s.ended_by_signal ? "stop signal" : "end of stream");
   // Let reliable readers fetch the last frames before the writers go away.
-  image_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
-  info_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  image_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+  info_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
   return s;
 }
 

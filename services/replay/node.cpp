@@ -292,7 +292,7 @@ PlaySummary ReplayNode::run() {
   }
   s.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
   // Reliable readers get the last messages before the writers go.
-  for (auto& [topic, w] : writers_) w->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  for (auto& [topic, w] : writers_) w->wait_for_acknowledgments(std::chrono::milliseconds(2000));
   status_.set_state(msg::SERVICE_STOPPING, "replay finished");
   return s;
 }

@@ -170,8 +170,8 @@ SurveillanceSummary SurveillanceNode::run() {
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, "stop signal");
   // Let reliable readers (the recorder) fetch the last outputs before the writers go away.
-  (void)tracks_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-  (void)event_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  (void)tracks_writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
+  (void)event_writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
   return s;
 }
 

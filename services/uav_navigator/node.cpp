@@ -483,11 +483,15 @@ NavSummary NavNode::run() {
         // lockstep master waits for this frame's answer.
         const auto now = std::chrono::steady_clock::now();
         if (!waiting_for_camera_since_) waiting_for_camera_since_ = now;
-        if (now - *waiting_for_camera_since_ < std::chrono::duration<double>(cfg_.camera_info_timeout_s())) break;
+        const bool backlog = pending_.size() > cfg_.max_pending_frames();  // real time: do not fall behind
+        if (!backlog && now - *waiting_for_camera_since_ < std::chrono::duration<double>(cfg_.camera_info_timeout_s())) {
+          break;
+        }
         ++s.without_camera;
         ARGUS_WARN("frame " << front.header().seq() << " at t = " << fixed(time::ns_to_s(stamp), 3)
                             << " s: no camera_info on '" << cfg_.camera_info_topic() << "' after "
-                            << cfg_.camera_info_timeout_s() << " s: answered with hold");
+                            << fixed(std::chrono::duration<double>(now - *waiting_for_camera_since_).count(), 1)
+                            << " s: answered with hold");
         outputs = answer_hold(stamp, "no camera_info on '" + cfg_.camera_info_topic() + "' yet");
         states_.erase(states_.begin(), std::next(it));
       } else if (it != states_.end()) {
@@ -515,8 +519,8 @@ NavSummary NavNode::run() {
   }
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   status_.set_state(msg::SERVICE_STOPPING, s.phase);
-  (void)command_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-  (void)diagnostics_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  (void)command_writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
+  (void)diagnostics_writer_.wait_for_acknowledgments(std::chrono::milliseconds(1000));
   return s;
 }
 

@@ -454,9 +454,9 @@ DynamicsSummary DynamicsNode::run() {
   s.simulated_s = time::ns_to_s(sim_.stamp_ns());
   s.clock_steps = status_.clock_steps();
   s.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  (void)state_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  (void)event_writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  if (head_writer_) (void)head_writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  (void)state_writer_.wait_for_acknowledgments(std::chrono::milliseconds(2000));
+  (void)event_writer_.wait_for_acknowledgments(std::chrono::milliseconds(2000));
+  if (head_writer_) (void)head_writer_->wait_for_acknowledgments(std::chrono::milliseconds(2000));
   status_.set_state(msg::SERVICE_STOPPING, "simulation ended");
   return s;
 }

@@ -164,7 +164,7 @@ void run_round(const std::string& self, const std::string& profile, double rate_
       writer.write(image);
     }
     acc->sent += count;
-    writer.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+    writer.wait_for_acknowledgments(std::chrono::milliseconds(5000));
     (void)sub.wait(60s);
   }
   std::istringstream out(sub.out());

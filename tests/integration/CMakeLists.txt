@@ -49,6 +49,7 @@ add_dependencies(security_integration_test argus argus-dynamics argus-camera arg
   argus-record argus-nav)
 
 # More than one host (issue 11): two network namespaces joined by a veth pair, LAN profile.
+# ... and DDS Security across them, the peers named (issue 22).
 argus_add_gtest(NAME multi_host_integration_test SOURCES multi_host_test.cpp
   LIBS argus_test_support LABELS integration)
 add_dependencies(multi_host_integration_test argus argus-camera argus-surveillance argus-record)

@@ -149,8 +149,10 @@ class GazeNodeInput : public ::testing::Test {
     dds::Writer<msg::ImagePubSubType> image;
     dds::Writer<msg::CameraInfoPubSubType> info;
   };
-  Eye left_{{p_, "head/left/image", qos::kLossless}, {p_, "head/left/camera_info", qos::kLossless}};
-  Eye right_{{p_, "head/right/image", qos::kLossless}, {p_, "head/right/camera_info", qos::kLossless}};
+  Eye left_{{p_, topics::kHeadLeftImage, qos::kLossless},
+            {p_, topics::camera_info_sibling(topics::kHeadLeftImage), qos::kLossless}};
+  Eye right_{{p_, topics::kHeadRightImage, qos::kLossless},
+             {p_, topics::camera_info_sibling(topics::kHeadRightImage), qos::kLossless}};
   dds::Writer<msg::HeadStatePubSubType> head_{p_, topics::kHeadState, qos::kLossless};
   dds::Writer<msg::TrackListPubSubType> tracks_{p_, topics::kSurveillanceTracks, qos::kLossless};
   dds::Writer<msg::ZoneEventPubSubType> events_{p_, topics::kSurveillanceZoneEvent, qos::kLossless};
@@ -196,7 +198,7 @@ TEST_F(GazeNodeInput, AShortImageNaNJointsAndAHalfPairAreCountedAnsweredAndTheNo
   ASSERT_EQ(gaze_->wait(30s), 0) << gaze_->err();
   const std::string err = gaze_->err();
   EXPECT_NE(err.find("left: data has 10 B"), std::string::npos) << err;
-  EXPECT_NE(err.find("has NaN/Inf joints"), std::string::npos) << err;
+  EXPECT_NE(err.find("the tracker refused its input"), std::string::npos) << err;
   EXPECT_NE(err.find("goes on without all its parts"), std::string::npos) << err;
   EXPECT_NE(gaze_->out().find("3 bad frames"), std::string::npos) << gaze_->out();
   EXPECT_NE(gaze_->out().find("1 frames without all their parts"), std::string::npos) << gaze_->out();

@@ -16,11 +16,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "tests/support/domain.hpp"
+#include "tests/support/leak_watch.hpp"
 #include "tests/support/netns.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/recording.hpp"
 #include "tests/support/scenario.hpp"
+#include "tests/support/secure_fixture.hpp"
 
 namespace argus::test {
 namespace {
@@ -32,16 +36,49 @@ const std::string kLanProfile = std::string(ARGUS_BIN_DIR) + "/../share/argus/pr
 constexpr int kFrames = 60;
 constexpr uint64_t kImageBytes = 384 * 288;  // the camera publishes 384x288 mono8
 
-void run_across_hosts(bool discovery_server) {
+enum class Discovery { kMulticast, kServer, kSecurePeers };
+
+struct HostRun {
+  bool skipped = false;                                                // not root: no namespaces
+  uint64_t udp_packets = 0, udp_bytes = 0, udp_with_marker = 0;       // host A's veth (marker runs)
+  size_t images_with_marker = 0;                   // in the recording on host B
+};
+
+// `marker`: the camera plays the marker image instead of vtest.avi, and a packet capture on host
+// A's veth looks for it in every datagram of the run's domain.
+HostRun run_across_hosts(Discovery discovery, bool marker = false) {
+  HostRun result;
+  const bool discovery_server = discovery == Discovery::kServer;
   std::unique_ptr<NetnsPair> hosts;
   try {
-    hosts = std::make_unique<NetnsPair>(/*multicast=*/!discovery_server);
+    // Secure peers find each other by unicast alone: no multicast route, as for the server.
+    hosts = std::make_unique<NetnsPair>(/*multicast=*/discovery == Discovery::kMulticast);
   } catch (const std::exception& e) {
-    if (::geteuid() != 0) GTEST_SKIP() << e.what() << " (CI runs as root)";
-    FAIL() << e.what();
+    if (::geteuid() != 0) {
+      result.skipped = true;
+    } else {
+      ADD_FAILURE() << e.what();
+    }
+    return result;
   }
   DomainLease d;
   std::map<std::string, std::string> env{{"ARGUS_DDS_PROFILES", kLanProfile}};
+  // Secure: a keystore of the three identities, and each host names the other (and itself:
+  // the same environment on both) in ARGUS_DDS_PEERS, as README's steps say.
+  std::string keystore;
+  if (discovery == Discovery::kSecurePeers) {
+    keystore = temp_dir("argus_keystore") + "/ks";
+    make_keystore({keystore, "camera_vtest", "surveillance", "recorder"});
+    env["ARGUS_SECURITY_KEYSTORE"] = keystore;
+    env["ARGUS_DDS_PEERS"] = hosts->address(0) + "," + hosts->address(1);
+  }
+  const auto env_of = [&](const std::string& identity) {
+    auto e = env;
+    if (!keystore.empty()) e.merge(secure_env(keystore, identity));
+    return e;
+  };
+  std::unique_ptr<LeakWatch> watch;
+  if (marker) watch = std::make_unique<LeakWatch>(kLeakMarker, d.id(), hosts->veth(0), hosts->name(0));
   // The server is Fast DDS' own binary, with its shared-memory transport: stopped by SIGINT it
   // removes its /dev/shm segment, which the SIGKILL of ~Process (after a failed assertion
   // returns early) would leave behind. It stops before the namespaces go.
@@ -57,8 +94,10 @@ void run_across_hosts(bool discovery_server) {
     server.reset(new Process(
         ip_binary(), hosts->exec_args(0, "/usr/bin/fast-discovery-server",
                                       {"-i", "0", "-l", hosts->address(0), "-p", "11811"})));
-    ASSERT_TRUE(eventually([&] { return server->out().find("Server is running") != std::string::npos; }, 10s))
-        << server->out() << server->err();
+    if (!eventually([&] { return server->out().find("Server is running") != std::string::npos; }, 10s)) {
+      ADD_FAILURE() << server->out() << server->err();
+      return result;
+    }
     env["ROS_DISCOVERY_SERVER"] = hosts->address(0) + ":11811";
   }
   const std::vector<std::string> udp{"--domain", d.str(), "--set", "dds.participant_profile=argus_participant_udp"};
@@ -73,18 +112,25 @@ void run_across_hosts(bool discovery_server) {
               hosts->exec_args(1, binary_path("argus-record"),
                                with({"-o", file, "--topics", "camera/image", "camera/camera_info", "surveillance/tracks",
                                      "--set", "name=recorder"})),
-              env);
+              env_of("recorder"));
   Process tracker(ip_binary(),
                   hosts->exec_args(1, binary_path("argus-surveillance"), with({"--config", kDeploy + "/surveillance.pbtxt"})),
-                  env);
-  ASSERT_TRUE(eventually([&] { return rec.err().find("recording to") != std::string::npos; }, 20s)) << rec.err();
+                  env_of("surveillance"));
+  if (!eventually([&] { return rec.err().find("recording to") != std::string::npos; }, 20s)) {
+    ADD_FAILURE() << rec.err();
+    return result;
+  }
   // The camera waits for its two subscribers (the tracker and the recorder, on the other host).
-  Process cam(ip_binary(),
-              hosts->exec_args(0, binary_path("argus-camera"),
-                               with({"--config", kDeploy + "/camera.pbtxt", "--frames", std::to_string(kFrames),
-                                     "--rate", "20"})),
-              env);
-  ASSERT_EQ(cam.wait(90s), 0) << cam.err() << cam.out() << "\nrecorder:\n" << rec.err() << "\ntracker:\n" << tracker.err();
+  std::vector<std::string> cam_args{"--config", kDeploy + "/camera.pbtxt", "--frames", std::to_string(kFrames),
+                                    "--rate", "20"};
+  if (marker) cam_args.insert(cam_args.end(), {"--set", "source=folder:" + marker_image_folder(384, 288, 1), "--set", "loop=true"});
+  Process cam(ip_binary(), hosts->exec_args(0, binary_path("argus-camera"), with(cam_args)), env_of("camera_vtest"));
+  const auto cam_exit = cam.wait(90s);
+  if (cam_exit != 0) {
+    ADD_FAILURE() << "camera: " << cam_exit.value_or(-1) << "\n"
+                  << cam.err() << cam.out() << "\nrecorder:\n" << rec.err() << "\ntracker:\n" << tracker.err();
+    return result;
+  }
   EXPECT_NE(cam.out().find("published " + std::to_string(kFrames) + " frames"), std::string::npos) << cam.out();
   // The last frames and track lists reach the recorder: read from its file as it is written
   // (chunks are flushed every 0.5 s), not waited for by a fixed time.
@@ -102,7 +148,16 @@ void run_across_hosts(bool discovery_server) {
   tracker.signal(SIGINT);
   rec.signal(SIGINT);
   EXPECT_EQ(tracker.wait(30s), 0) << tracker.err();
-  ASSERT_EQ(rec.wait(30s), 0) << rec.err();
+  if (rec.wait(30s) != 0) {
+    ADD_FAILURE() << rec.err();
+    return result;
+  }
+  if (watch) {
+    result.udp_packets = watch->udp_packets();
+    result.udp_bytes = watch->udp_bytes();
+    result.udp_with_marker = watch->udp_hits();
+    watch.reset();
+  }
 
   const auto bag = bag_counts(file);
   EXPECT_TRUE(bag.complete) << bag.json;
@@ -113,14 +168,49 @@ void run_across_hosts(bool discovery_server) {
   EXPECT_EQ(topics["surveillance/tracks"].lost, 0) << bag.json;
   // The images went over the link twice (to the tracker and to the recorder).
   EXPECT_GT(tx, 2 * kFrames * kImageBytes) << "bytes host A sent over the veth";
-  std::printf("across hosts (%s): %d frames, %.1f MB sent by host A over the veth (%.2fx the images' bytes)\n",
-              discovery_server ? "discovery server" : "multicast", kFrames, static_cast<double>(tx) / 1e6,
+  if (marker) {
+    for (const auto& payload : recorded_payloads(file, "camera/image")) {
+      if (std::search(payload.begin(), payload.end(), kLeakMarker.begin(), kLeakMarker.end()) != payload.end()) {
+        ++result.images_with_marker;
+      }
+    }
+  }
+  const char* how = discovery == Discovery::kServer ? "discovery server"
+                    : discovery == Discovery::kSecurePeers ? "DDS Security, peers named" : "multicast";
+  std::printf("across hosts (%s%s): %d frames, %.1f MB sent by host A over the veth (%.2fx the images' bytes)",
+              how, marker ? ", marker images" : "", kFrames, static_cast<double>(tx) / 1e6,
               static_cast<double>(tx) / static_cast<double>(kFrames * kImageBytes));
+  if (marker) {
+    std::printf("; %lu UDP packets (%.1f MB) of the domain on the veth, %lu with the marker; %zu recorded images with it",
+                static_cast<unsigned long>(result.udp_packets), static_cast<double>(result.udp_bytes) / 1e6,
+                static_cast<unsigned long>(result.udp_with_marker), result.images_with_marker);
+  }
+  std::printf("\n");
+  return result;
 }
 
-TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherWithMulticastDiscovery) { run_across_hosts(false); }
+TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherWithMulticastDiscovery) {
+  if (run_across_hosts(Discovery::kMulticast).skipped) GTEST_SKIP() << "network namespaces need root (CI runs as root)";
+}
 
-TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherThroughADiscoveryServer) { run_across_hosts(true); }
+TEST(MultiHost, CameraOnOneHostFeedsTrackerAndRecorderOnAnotherThroughADiscoveryServer) {
+  if (run_across_hosts(Discovery::kServer).skipped) GTEST_SKIP() << "network namespaces need root (CI runs as root)";
+}
+
+// DDS Security across hosts (issue 22 §3): the secure participants find the other host through
+// the peers named in ARGUS_DDS_PEERS (no multicast route at all), everything arrives, and the
+// marker in the images' pixels is in no datagram on the link. The same run without security
+// shows it there, so the capture can see it.
+TEST(MultiHost, EncryptedAcrossHostsWithThePeersNamedAndTheMarkerNeverOnTheLink) {
+  const HostRun secure = run_across_hosts(Discovery::kSecurePeers, /*marker=*/true);
+  if (secure.skipped) GTEST_SKIP() << "network namespaces need root (CI runs as root)";
+  if (::testing::Test::HasFailure()) return;
+  EXPECT_EQ(secure.images_with_marker, static_cast<size_t>(kFrames));  // plain text at the recorder
+  EXPECT_GT(secure.udp_bytes, 2 * kFrames * kImageBytes);             // both copies of the images crossed
+  EXPECT_EQ(secure.udp_with_marker, 0u);
+  const HostRun plain = run_across_hosts(Discovery::kMulticast, /*marker=*/true);
+  EXPECT_GT(plain.udp_with_marker, static_cast<uint64_t>(kFrames));
+}
 
 }  // namespace
 }  // namespace argus::test

@@ -27,8 +27,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -45,6 +43,7 @@
 #include "tests/support/process.hpp"
 #include "tests/support/recording.hpp"
 #include "tests/support/scenario.hpp"
+#include "tests/support/secure_fixture.hpp"
 
 namespace argus::test {
 namespace {
@@ -52,16 +51,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-const std::string kMakeKeystore = std::string(ARGUS_SOURCE_DIR) + "/deploy/security/make_keystore.sh";
 const std::string kProfiles = std::string(ARGUS_SOURCE_DIR) + "/deploy/profiles/argus_default.xml";
-const std::string kMarker = "ARGUS-SECRET-MARKER-7f3a9c";
-
-void make_keystore(const std::vector<std::string>& args) {
-  std::vector<std::string> a{kMakeKeystore};
-  a.insert(a.end(), args.begin(), args.end());
-  Process p("/bin/bash", a);
-  ASSERT_EQ(p.wait(120s), 0) << p.out() << p.err();
-}
+const std::string& kMarker = kLeakMarker;
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -83,19 +74,12 @@ class Security : public ::testing::Test {
     make_keystore({*keystore_, "camera"});
     make_keystore({*keystore_, "--only-topics", "system/status", "outsider"});
     make_keystore({*foreign_, "test", "camera"});
-    images_ = new std::string(temp_dir("argus_marker_images"));
-    cv::Mat img(48, 64, CV_8UC3);
-    for (size_t i = 0; i < img.total() * 3; ++i) img.data[i] = static_cast<uint8_t>(kMarker[i % kMarker.size()]);
-    ASSERT_TRUE(cv::imwrite(*images_ + "/frame_000.png", img));
+    images_ = new std::string(marker_image_folder(64, 48, 3));
   }
   static void TearDownTestSuite() {
     delete keystore_;
     delete foreign_;
     delete images_;
-  }
-
-  static std::map<std::string, std::string> secure_env(const std::string& keystore, const std::string& identity) {
-    return {{"ARGUS_SECURITY_KEYSTORE", keystore}, {"ARGUS_SECURITY_IDENTITY", identity}};
   }
 
   // argus-camera publishing the marker images on camera/image at 30 Hz.

@@ -236,11 +236,8 @@ TEST(Simulation, StereoHeadEyesAreRenderedFromEveryHeadStateAndFollowItsCommands
                "dds.time_mode=LOCKSTEP", "--set", "qos_profile=lossless", "--set", "image_topic=head/left/image",
                "--set", "world_camera.width_px=160", "--set", "world_camera.height_px=120", "--wait-subscribers",
                "1"});
-  // The camera waits for a subscriber of its left image only: the right eye's streams must be
-  // matched too before the first head state, or its frame 0 goes out before this test listens.
-  ASSERT_TRUE(left.wait_for_matched(1, 30s)) << cam.err();
-  ASSERT_TRUE(right.wait_for_matched(1, 30s)) << cam.err();
-  ASSERT_TRUE(right_info.wait_for_matched(1, 30s)) << cam.err();
+  // The camera waits (before READY, which the dynamics waits for) until both eyes' image
+  // writers have matched this test's readers: frame 0 of each eye finds them.
   Process dyn(binary_path("argus-dynamics"),
               {"--domain", d.str(), "--duration", "2", "--set", "dds.time_mode=LOCKSTEP", "--lockstep", "eyes",
                "--lockstep", "gaze", "--set", "quadrotor=false", "--set", "head.y_m=-14", "--set", "head.z_m=3",

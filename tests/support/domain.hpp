@@ -11,7 +11,7 @@ namespace argus::test {
 /// [1, 100] whose lock file (an flock in a shared temp folder) this process could take.
 ///
 /// Why at most 100: a domain's RTPS ports are 7400 + 250 * id + offsets (RTPS 2.x §9.6.1.1).
-/// From id 102 on they fall inside the kernel's ephemeral port range (32768-60999 on Debian),
+/// From id 101 on they reach into the kernel's ephemeral port range (32768-60999 on Debian),
 /// where any process' outgoing socket (Fast DDS binds its send sockets to port 0) may already
 /// hold the port a participant needs; ids up to 100 keep every port below 32768.
 /// Throws when all 100 are taken (a leak of leases, not something to share silently).

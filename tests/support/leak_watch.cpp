@@ -3,6 +3,7 @@
 #include "common/launch/shm_files.hpp"
 
 #include <arpa/inet.h>
+#include <sched.h>
 #include <fcntl.h>
 #include <linux/if_ether.h>
 #include <linux/if_packet.h>
@@ -30,23 +31,53 @@ bool contains(const uint8_t* data, size_t size, const std::string& marker) {
 
 }  // namespace
 
-LeakWatch::LeakWatch(std::string marker, uint32_t domain_id)
+namespace {
+// An AF_PACKET socket bound to `interface`, made inside network namespace `netns` when one is
+// named: setns() moves only the calling thread, so a thread of its own makes the socket, which
+// stays in that namespace for whoever reads it.
+int packet_socket(const std::string& interface, const std::string& netns, std::string* error) {
+  int fd = -1;
+  const auto make = [&] {
+    if (!netns.empty()) {
+      const int ns = ::open(("/var/run/netns/" + netns).c_str(), O_RDONLY | O_CLOEXEC);
+      if (ns < 0 || ::setns(ns, CLONE_NEWNET) != 0) {
+        *error = "cannot enter network namespace " + netns + ": " + std::strerror(errno);
+        if (ns >= 0) ::close(ns);
+        return;
+      }
+      ::close(ns);
+    }
+    fd = ::socket(AF_PACKET, SOCK_RAW | SOCK_CLOEXEC, htons(ETH_P_ALL));
+    if (fd < 0) {
+      *error = std::string("cannot open a packet socket (needs root): ") + std::strerror(errno);
+      return;
+    }
+    sockaddr_ll addr{};
+    addr.sll_family = AF_PACKET;
+    addr.sll_protocol = htons(ETH_P_ALL);
+    addr.sll_ifindex = static_cast<int>(if_nametoindex(interface.c_str()));
+    if (addr.sll_ifindex == 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+      *error = "cannot bind to " + interface + ": " + std::strerror(errno);
+      ::close(fd);
+      fd = -1;
+    }
+  };
+  if (netns.empty()) {
+    make();
+  } else {
+    std::thread(make).join();
+  }
+  return fd;
+}
+}  // namespace
+
+LeakWatch::LeakWatch(std::string marker, uint32_t domain_id, const std::string& interface, const std::string& netns)
     : marker_(std::move(marker)),
       first_port_(static_cast<uint16_t>(7400 + 250 * domain_id)),
       last_port_(static_cast<uint16_t>(7400 + 250 * domain_id + 249)) {
-  socket_ = ::socket(AF_PACKET, SOCK_RAW | SOCK_CLOEXEC, htons(ETH_P_ALL));
-  if (socket_ < 0) {
-    throw std::runtime_error(std::string("LeakWatch: cannot open a packet socket (needs root): ") +
-                             std::strerror(errno));
-  }
-  sockaddr_ll addr{};
-  addr.sll_family = AF_PACKET;
-  addr.sll_protocol = htons(ETH_P_ALL);
-  addr.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
-  if (::bind(socket_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(socket_);
-    throw std::runtime_error(std::string("LeakWatch: cannot bind to lo: ") + std::strerror(errno));
-  }
+  std::string error;
+  socket_ = packet_socket(interface, netns, &error);
+  if (socket_ < 0) throw std::runtime_error("LeakWatch: " + error);
   timeval tv{0, 100000};  // the sniffer looks at stop_ every 100 ms
   ::setsockopt(socket_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   int buf = 8 << 20;
@@ -77,19 +108,26 @@ void LeakWatch::sniff() {
   while (!stop_) {
     const ssize_t n = ::recv(socket_, buf.data(), buf.size(), 0);
     if (n <= 0) continue;
-    // On lo a frame is a 14-byte (zero) Ethernet header, then IPv4.
+    // On lo and on a veth a frame is a 14-byte Ethernet header, then IPv4.
     const auto size = static_cast<size_t>(n);
     if (size < 14 + sizeof(iphdr)) continue;
     iphdr ip{};  // copied out: at offset 14 the header is not 4-byte aligned
     std::memcpy(&ip, buf.data() + 14, sizeof ip);
     if (ip.version != 4 || ip.protocol != IPPROTO_UDP) continue;
-    const size_t udp_at = 14 + 4 * static_cast<size_t>(ip.ihl);
-    if (size < udp_at + sizeof(udphdr)) continue;
-    udphdr udp{};
-    std::memcpy(&udp, buf.data() + udp_at, sizeof udp);
-    const uint16_t port = ntohs(udp.dest);
-    if (port < first_port_ || port > last_port_) continue;  // another domain's (another test's)
+    // A datagram larger than the link's MTU (a veth's 1500 bytes; lo's 64 KiB holds any) comes
+    // in IP fragments, and only the first carries the UDP header: the others are counted and
+    // searched too (on a veth between the test's own namespaces all traffic is the test's).
+    const bool first_fragment = (ntohs(ip.frag_off) & 0x1fff) == 0;
+    if (first_fragment) {
+      const size_t udp_at = 14 + 4 * static_cast<size_t>(ip.ihl);
+      if (size < udp_at + sizeof(udphdr)) continue;
+      udphdr udp{};
+      std::memcpy(&udp, buf.data() + udp_at, sizeof udp);
+      const uint16_t port = ntohs(udp.dest);
+      if (port < first_port_ || port > last_port_) continue;  // another domain's (another test's)
+    }
     ++udp_packets_;
+    udp_bytes_ += size;
     if (contains(buf.data(), size, marker_)) ++udp_hits_;
   }
 }

@@ -21,9 +21,11 @@ namespace argus::test {
 class LeakWatch {
  public:
   /// Starts watching for `marker` in the traffic of DDS domain `domain_id` (its RTPS ports,
-  /// 7400 + 250 * id .. + 249). Throws std::runtime_error when the packet socket cannot be
-  /// opened (not root).
-  LeakWatch(std::string marker, uint32_t domain_id);
+  /// 7400 + 250 * id .. + 249) on network interface `interface` of network namespace `netns`
+  /// (empty: this process' own, e.g. "lo"). Throws std::runtime_error when the packet socket
+  /// cannot be opened (not root, no such namespace or interface).
+  LeakWatch(std::string marker, uint32_t domain_id, const std::string& interface = "lo",
+            const std::string& netns = "");
   ~LeakWatch();
   LeakWatch(const LeakWatch&) = delete;
   LeakWatch& operator=(const LeakWatch&) = delete;
@@ -31,8 +33,10 @@ class LeakWatch {
   /// From now on, also scans the /dev/shm files that process `pid` maps.
   void watch_process(pid_t pid);
 
-  /// Loopback UDP datagrams of the domain seen, and how many of them held the marker.
+  /// UDP packets of the domain seen on the interface (each IP fragment of a datagram larger than
+  /// the link's MTU counts), their bytes,, and how many of them held the marker.
   [[nodiscard]] uint64_t udp_packets() const { return udp_packets_.load(); }
+  [[nodiscard]] uint64_t udp_bytes() const { return udp_bytes_.load(); }
   [[nodiscard]] uint64_t udp_hits() const { return udp_hits_.load(); }
   /// Scans of the watched processes' /dev/shm files done, and files found holding the marker (a file counts once per scan).
   [[nodiscard]] uint64_t shm_scans() const { return shm_scans_.load(); }
@@ -49,7 +53,7 @@ class LeakWatch {
   uint16_t first_port_ = 0, last_port_ = 0;  // the domain's RTPS port range
   int socket_ = -1;
   std::atomic<bool> stop_{false};
-  std::atomic<uint64_t> udp_packets_{0}, udp_hits_{0}, shm_scans_{0}, shm_hits_{0};
+  std::atomic<uint64_t> udp_packets_{0}, udp_bytes_{0}, udp_hits_{0}, shm_scans_{0}, shm_hits_{0};
   mutable std::mutex hit_mutex_;
   std::string hit_file_;      // guarded by hit_mutex_
   std::vector<pid_t> pids_;  // guarded by hit_mutex_

@@ -22,6 +22,8 @@ class NetnsPair {
   /// Namespace names and addresses of host 0 and host 1.
   [[nodiscard]] const std::string& name(int host) const { return names_[host]; }
   [[nodiscard]] const std::string& address(int host) const { return addresses_[host]; }
+  /// The host's end of the veth pair (an interface inside its namespace).
+  [[nodiscard]] const std::string& veth(int host) const { return veths_[host]; }
   /// The argument vector that runs `binary args...` inside `host` (for test::Process with
   /// binary "/usr/sbin/ip" or `ip_binary()`).
   [[nodiscard]] std::vector<std::string> exec_args(int host, const std::string& binary,

@@ -31,7 +31,9 @@ TEST(ChildProcess, ExitCodesAndSignals) {
 
 TEST(ChildProcess, TerminateEscalatesToSigkill) {
   // A child that ignores SIGTERM is killed after the grace period.
-  const SpawnSpec stubborn = command("/bin/sh", {"-c", "trap '' TERM; sleep 30"});
+  // `exec`: the sleep itself ignores SIGTERM (inherited) and dies with the SIGKILL; a forked one
+  // would outlive the shell for 30 s and keep the test's output pipe open.
+  const SpawnSpec stubborn = command("/bin/sh", {"-c", "trap '' TERM; exec sleep 30"});
   const pid_t pid = spawn(stubborn);
   // Wait until the shell has installed its trap: SIGTERM (bit 15) in its ignored set.
   const auto ignores_term = [pid] {

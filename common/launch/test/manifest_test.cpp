@@ -69,6 +69,27 @@ TEST_F(ManifestTest, DomainOverrideAndSet) {
   EXPECT_EQ(plan.grace.count(), 7000);
 }
 
+// Secure across hosts: `peers` go with a keystore, and a wrong one is named before anything starts.
+TEST_F(ManifestTest, PeersNeedAKeystoreAndEachMustBeAnAddress) {
+  for (const char* id : {"launch", "a"}) fs::create_directories(dir_ / "ks" / "identities" / id);
+  const std::string process = "process { name: \"a\" binary: \"" + kBin + "/argus-camera\" }\n";
+  const LaunchPlan plan = load_plan(write("keystore: \"ks\"\npeers: \"10.0.0.2\"\npeers: \"10.0.0.3\"\n" + process), {});
+  EXPECT_EQ(plan.peers, (std::vector<std::string>{"10.0.0.2", "10.0.0.3"}));
+  const auto error_of = [&](const std::string& text) {
+    try {
+      (void)load_plan(write(text), {});
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string no_keystore = error_of("peers: \"10.0.0.2\"\n" + process);
+  EXPECT_NE(no_keystore.find("peers"), std::string::npos) << no_keystore;
+  EXPECT_NE(no_keystore.find("set a keystore too"), std::string::npos) << no_keystore;
+  const std::string bad = error_of("keystore: \"ks\"\npeers: \"10.0.0.300\"\n" + process);
+  EXPECT_NE(bad.find("'10.0.0.300' in the secure peers is not an IPv4 address"), std::string::npos) << bad;
+}
+
 TEST_F(ManifestTest, TwoProcessesCannotBothEndTheRun) {
   const auto path = write(
       "process { name: \"a\" binary: \"" + kBin + "/argus-camera\" ends_run: true }\n"
