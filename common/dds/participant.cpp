@@ -304,8 +304,8 @@ class MatchGuard : public fdds::DomainParticipantListener {
         ARGUS_WARN("DDS Security: " << name_ << "'s " << kind << " on '" << p.local.topic << "' (" << p.local.guid
                                     << ") has known the " << (p.remote.writer ? "writer " : "reader ") << p.remote.guid
                                     << " for " << format::fixed(std::chrono::duration<double>(p.waited).count(), 1)
-                                    << " s and never matched it (Fast DDS 2.9.1 loses a pair's key material now "
-                                       "and then): "
+                                    << " s and never matched it (a lost key exchange, or a QoS policy of the "
+                                       "peer that argus' profiles do not set): "
                                     << (recreated ? "re-created it"
                                                   : "not re-created (it has carried samples already, or was re-made "
                                                     "too often)"));

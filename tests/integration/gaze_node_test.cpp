@@ -26,6 +26,7 @@
 #include "services/binocular_tracker/config.hpp"
 #include "tests/support/domain.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/stand_in.hpp"
 
 namespace argus::test {
 namespace {
@@ -127,24 +128,13 @@ class GazeNodeInput : public ::testing::Test {
     EXPECT_TRUE(commanded) << "no head command for frame " << k;
   }
 
-  // The last status of argus-gaze once it shows `input_errors` (published every 0.1 s).
+  // A status of argus-gaze that shows `input_errors` (published every 0.1 s).
   std::optional<msg::ServiceStatus> status_with_errors(uint64_t input_errors) {
-    msg::ServiceStatus st;
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (status_.take(st, nullptr, 100ms) && st.service() == "gaze" && st.input_errors() >= input_errors) return st;
-    }
-    return std::nullopt;
+    return status_with_input_errors(status_, "gaze", input_errors);
   }
 
   DomainLease d_;
-  dds::Participant p_{[this] {
-    dds::ParticipantOptions o;
-    o.domain_id = d_.id();
-    o.profiles_file = std::string(ARGUS_SOURCE_DIR) + "/deploy/profiles/argus_default.xml";
-    o.name = "stand_in";
-    return o;
-  }()};
+  dds::Participant p_{stand_in_options(d_.id())};
   struct Eye {
     dds::Writer<msg::ImagePubSubType> image;
     dds::Writer<msg::CameraInfoPubSubType> info;

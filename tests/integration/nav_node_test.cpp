@@ -21,6 +21,7 @@
 #include "common/dds/writer.hpp"
 #include "tests/support/domain.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/stand_in.hpp"
 
 namespace argus::test {
 namespace {
@@ -98,22 +99,11 @@ class NavNodeInput : public ::testing::Test {
     return c.mode();
   }
   std::optional<msg::ServiceStatus> status_with_errors(uint64_t input_errors) {
-    msg::ServiceStatus st;
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (status_.take(st, nullptr, 100ms) && st.service() == "nav" && st.input_errors() >= input_errors) return st;
-    }
-    return std::nullopt;
+    return status_with_input_errors(status_, "nav", input_errors);
   }
 
   DomainLease d_;
-  dds::Participant p_{[this] {
-    dds::ParticipantOptions o;
-    o.domain_id = d_.id();
-    o.profiles_file = std::string(ARGUS_SOURCE_DIR) + "/deploy/profiles/argus_default.xml";
-    o.name = "stand_in";
-    return o;
-  }()};
+  dds::Participant p_{stand_in_options(d_.id())};
   dds::Writer<msg::ImagePubSubType> images_{p_, topics::kCameraImage, qos::kLossless};
   dds::Writer<msg::CameraInfoPubSubType> infos_{p_, topics::kCameraInfo, qos::kLossless};
   dds::Writer<msg::VehicleStatePubSubType> states_{p_, topics::kVehicleState, qos::kLossless};

@@ -11,18 +11,23 @@
 //     with an error naming the file;
 //   - the UAV mission runs encrypted and reaches its goal;
 //   - DISABLED (a known limit, see below): the surveillance scenario runs encrypted and gives
-//     the same head commands, byte for byte, as without.
+//     the same head commands, gaze statuses and track lists, byte for byte, as without;
+//   - the match guard reports, counts and re-creates a writer that never matches a discovered
+//     reader.
 //
 // Secure scenarios: Fast DDS 2.9.1 crosses the handshake endpoints of participants discovered
 // at the same moment on different receive threads, and such a pair stays deaf for the run
 // (common/dds/security.hpp, single_port_secure_discovery, which gives secure participants one
-// metatraffic port). Measured with `argus launch ... --keystore`: surveillance 9 of 15 runs
-// completed without that, 61 of 65 with it; UAV mission 18 of 18 with it (4 of 5 before,
-// earlier). The 4 surveillance runs that still failed were the same pair each time:
-// argus-dynamics never paired its writer with argus-surveillance's reader ("No key material
-// yet" from SECURITY_CRYPTO, ARGUS_DDS_LOG=warning), so the lockstep stalled at t = 0. That is a
-// second loss, of one reader's crypto tokens, not found; so that test stays disabled. Run it by
-// hand with --gtest_also_run_disabled_tests.
+// metatraffic port): surveillance 9 of 15 runs completed without it, 61 of 65 with it (issue 11).
+// A second fault remains (issue 22, 2026-12-22): 48 of 50 encrypted surveillance runs completed,
+// with head commands, gaze statuses and track lists identical to the plain run; the 2 others,
+// and 1 of 28 with every participant on UDP only (so not the shared-memory transport), stalled
+// at t = 0 with argus-surveillance silent: it never answered the first frame (argus-gaze went
+// on without its track list, or without its images). The match guard reported no unmatched
+// pair in any of them: the deaf pair had matched (or was never announced), which a watch of
+// discovered-but-unmatched pairs cannot see. Fast DDS logs "No key material yet" (lookup_reader)
+// in every process during the handshakes, in passing runs as in failing ones. So the test stays
+// disabled; run it by hand with --gtest_also_run_disabled_tests.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -38,6 +43,7 @@
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/reader.hpp"
 #include "common/dds/topics.hpp"
+#include "common/dds/writer.hpp"
 #include "tests/support/domain.hpp"
 #include "tests/support/leak_watch.hpp"
 #include "tests/support/process.hpp"
@@ -299,6 +305,34 @@ TEST_F(Security, DISABLED_TheSurveillanceScenarioRunsEncryptedWithTheSameHeadCom
     EXPECT_GT(a.size(), 200u) << topic;
     EXPECT_TRUE(a == b) << topic << " differs with security (" << a.size() << " vs " << b.size() << ")";
   }
+}
+
+// The match guard (common/dds/match_watch.hpp, participant.cpp): a secure writer that knows a
+// compatible reader but never matches it is reported with both GUIDs, counted, and re-created
+// while it has written nothing, at most three times. Made to happen with a deadline that the
+// reader asks and the writer does not offer: a policy the guard does not look at (argus
+// profiles set none), so the pair is "compatible" to it and yet DDS never matches it, as when
+// Fast DDS loses a pair's key material.
+TEST_F(Security, AWriterThatNeverMatchesADiscoveredReaderIsReportedCountedAndRecreatedWhileUnused) {
+  DomainLease d;
+  dds::ParticipantOptions wo = participant(d, *keystore_, "test");
+  wo.secure_match_timeout_s = 0.5;
+  dds::Participant pub(wo);
+  dds::Participant sub(participant(d, *keystore_, "camera"));
+  const std::string topic = unique_name("guard") + "/image";
+  dds::Reader<msg::ImagePubSubType> reader(sub, topic, qos::kLossless);
+  eprosima::fastdds::dds::DataReaderQos rq = reader.native()->get_qos();
+  rq.deadline().period = eprosima::fastrtps::Duration_t(1, 0);  // the writer offers none (infinite)
+  ASSERT_EQ(reader.native()->set_qos(rq), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  dds::Writer<msg::ImagePubSubType> writer(pub, topic, qos::kLossless);
+  // Three re-creations, each after 0.5 s without a match, then the fourth report only counts.
+  ASSERT_TRUE(eventually([&] { return pub.match_faults() >= 4; }, 60s))
+      << pub.match_faults() << " faults, " << pub.endpoints_recreated() << " re-created";
+  EXPECT_EQ(pub.endpoints_recreated(), 3u);
+  EXPECT_EQ(writer.matched(), 0);
+  EXPECT_GE(pub.unmatched_pairs(), 1u);
+  // The re-created writer is the writer: it still writes (to nobody here) without a crash.
+  EXPECT_TRUE(writer.write(msg::Image{}));
 }
 
 TEST_F(Security, TheUavMissionRunsEncrypted) {
