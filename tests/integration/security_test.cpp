@@ -10,8 +10,8 @@
 //   - a tampered governance file, a foreign certificate and a missing identity stop start-up
 //     with an error naming the file;
 //   - the UAV mission runs encrypted and reaches its goal;
-//   - DISABLED (a known limit, see below): the surveillance scenario runs encrypted and gives
-//     the same head commands, gaze statuses and track lists, byte for byte, as without;
+//   - the surveillance scenario runs encrypted and gives the same head commands, gaze statuses
+//     and track lists, byte for byte, as without;
 //   - the match guard reports, counts and re-creates a writer that never matches a discovered
 //     reader.
 //
@@ -19,15 +19,12 @@
 // at the same moment on different receive threads, and such a pair stays deaf for the run
 // (common/dds/security.hpp, single_port_secure_discovery, which gives secure participants one
 // metatraffic port): surveillance 9 of 15 runs completed without it, 61 of 65 with it (issue 11).
-// A second fault remains (issue 22, 2026-12-22): 48 of 50 encrypted surveillance runs completed,
-// with head commands, gaze statuses and track lists identical to the plain run; the 2 others,
-// and 1 of 28 with every participant on UDP only (so not the shared-memory transport), stalled
-// at t = 0 with argus-surveillance silent: it never answered the first frame (argus-gaze went
-// on without its track list, or without its images). The match guard reported no unmatched
-// pair in any of them: the deaf pair had matched (or was never announced), which a watch of
-// discovered-but-unmatched pairs cannot see. Fast DDS logs "No key material yet" (lookup_reader)
-// in every process during the handshakes, in passing runs as in failing ones. So the test stays
-// disabled; run it by hand with --gtest_also_run_disabled_tests.
+// The stalls left (issue 22: 3 of 78 encrypted runs, argus-surveillance silent at t = 0) were
+// not a security fault: the plaza camera did not wait for its subscribers before READY, so the
+// lockstep master could start while the tracker's reader was still being matched (a secure
+// match takes longer), and frame 0 went to nobody but the recorder. The same stall happened once
+// without security. deploy/surveillance's cameras now wait (wait_for_subscribers): 50 of 50 encrypted runs
+// completed since, identical to the plain run.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -288,7 +285,7 @@ TEST_F(Security, ATamperedGovernanceAForeignCertificateOrAMissingIdentityStopSta
   EXPECT_NE(check.err().find("lacks the identities launch"), std::string::npos) << check.err();
 }
 
-TEST_F(Security, DISABLED_TheSurveillanceScenarioRunsEncryptedWithTheSameHeadCommands) {
+TEST_F(Security, TheSurveillanceScenarioRunsEncryptedWithTheSameHeadCommands) {
   const std::string manifest = std::string(ARGUS_SOURCE_DIR) + "/deploy/surveillance/launch.pbtxt";
   const auto run = [&](const std::vector<std::string>& args) {
     Scenario s(manifest, args);
