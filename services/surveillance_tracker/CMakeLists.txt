@@ -21,8 +21,20 @@ add_library(surveillance_mot STATIC core/mot_metrics.cpp)
 target_link_libraries(surveillance_mot PUBLIC surveillance_core)
 argus_warnings(surveillance_mot)
 
+# Evaluation on video it was not tuned on (issue 23): generated clips with known tracks on
+# real backgrounds, the tuned and held-out sets, the MOG2 + IoU baseline, box scoring. Pure;
+# used by tests and tests/bench/tracker_quality_bench.
+add_library(surveillance_eval STATIC
+  eval/synthetic_video.cpp
+  eval/eval_sets.cpp
+  eval/mog2_baseline.cpp
+  eval/clip_score.cpp)
+target_link_libraries(surveillance_eval PUBLIC surveillance_mot opencv_video opencv_videoio opencv_imgcodecs)
+argus_warnings(surveillance_eval)
+
 if(ARGUS_BUILD_TESTS)
   add_subdirectory(core/test)
+  add_subdirectory(eval/test)
 endif()
 
 # The config mapping (proto -> core params, consistency checks): shared by the node and

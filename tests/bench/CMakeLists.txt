@@ -49,3 +49,12 @@ target_link_libraries(gaze_bench PRIVATE gaze_closed_loop argus_config argus_tes
 argus_warnings(gaze_bench)
 set_target_properties(gaze_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(gaze_bench argus argus-record argus-gaze argus-surveillance argus-camera argus-dynamics)
+
+# Issue 23: tracker quality (CLEAR-MOT, IDF1) on generated clips, tuned and held-out sets,
+# beside MOG2 + a greedy IoU tracker in the same run; also frames/s of both.
+add_executable(tracker_quality_bench tracker_quality_bench.cpp)
+target_link_libraries(tracker_quality_bench PRIVATE surveillance_eval surveillance_config CLI11::CLI11)
+argus_warnings(tracker_quality_bench)
+target_compile_definitions(tracker_quality_bench PRIVATE OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data"
+  ARGUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(tracker_quality_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

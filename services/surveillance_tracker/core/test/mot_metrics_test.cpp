@@ -25,7 +25,7 @@ TEST(MotMetrics, PerfectTrackingScoresOne) {
   EXPECT_DOUBLE_EQ(s.mota, 1.0);
   EXPECT_DOUBLE_EQ(s.precision, 1.0);
   EXPECT_DOUBLE_EQ(s.recall, 1.0);
-  EXPECT_NEAR(s.motp_m, 0.15, 1e-12);
+  EXPECT_NEAR(s.motp, 0.15, 1e-12);
 }
 
 TEST(MotMetrics, MissesAndFalsePositivesAreCounted) {
@@ -74,6 +74,57 @@ TEST(MotMetrics, KeepsAValidCorrespondenceOverACloserNewcomer) {
 
 TEST(MotMetrics, RejectsNonPositiveThreshold) {
   EXPECT_THROW(MotAccumulator(0.0), Error);
+  EXPECT_THROW((void)MotAccumulator::for_boxes(1.0), Error);
+  EXPECT_THROW((void)MotAccumulator::for_boxes(-0.1), Error);
+}
+
+TEST(MotMetrics, BoxesMatchByIntersectionOverUnion) {
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {0, 0, 10, 10}), 1.0);
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0);
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {20, 0, 10, 10}), 0.0);
+  EXPECT_DOUBLE_EQ(iou({0, 0, 0, 10}, {0, 0, 10, 10}), 0.0);
+  auto acc = MotAccumulator::for_boxes(0.3);
+  // IoU 1/3 > 0.3 matches; a box half-overlapping its truth sideways (IoU 1/3) too; a part
+  // of a person (IoU 0.25) does not.
+  acc.add_frame(std::vector<MotBox>{{1, {0, 0, 10, 20}}, {2, {50, 0, 10, 20}}},
+                std::vector<MotBox>{{7, {5, 0, 10, 20}}, {8, {50, 0, 10, 5}}});
+  const auto s = acc.summary();
+  EXPECT_EQ(s.matches, 1u);
+  EXPECT_EQ(s.misses, 1u);
+  EXPECT_EQ(s.false_positives, 1u);
+  EXPECT_NEAR(s.motp, 1.0 - 1.0 / 3.0, 1e-12);  // 1 − IoU of the match
+}
+
+TEST(MotMetrics, Idf1CountsTheBestOneToOneIdentityOverTheWholeSequence) {
+  // GIVEN truth 1 followed by hypothesis 5 for 6 frames, then by 6 for 4 frames (a switch),
+  // and truth 2 by 7 throughout WHEN scored THEN MOTA counts one switch, and IDF1 gives
+  // truth 1 only its best hypothesis (5: 6 frames): IDTP = 6 + 10, IDF1 = 2·16 / (20 + 20).
+  MotAccumulator acc(1.0);
+  for (int k = 0; k < 10; ++k) {
+    const std::vector<MotObject> t{obj(1, k, 0), obj(2, k, 5)};
+    const std::vector<MotObject> h{obj(k < 6 ? 5 : 6, k, 0), obj(7, k, 5)};
+    acc.add_frame(t, h);
+  }
+  const auto s = acc.summary();
+  EXPECT_EQ(s.id_switches, 1u);
+  EXPECT_EQ(s.truth_ids, 2u);
+  EXPECT_EQ(s.hypothesis_ids, 3u);
+  EXPECT_EQ(s.idtp, 16u);
+  EXPECT_DOUBLE_EQ(s.idf1, 32.0 / 40.0);
+  EXPECT_DOUBLE_EQ(s.idp, 16.0 / 20.0);
+  EXPECT_DOUBLE_EQ(s.idr, 16.0 / 20.0);
+  EXPECT_DOUBLE_EQ(s.id_switches_per_100_tracks(), 50.0);
+}
+
+TEST(MotMetrics, Idf1IsOneForPerfectTrackingAndZeroWithoutMatches) {
+  MotAccumulator perfect(1.0), none(1.0);
+  for (int k = 0; k < 5; ++k) {
+    perfect.add_frame(std::vector<MotObject>{obj(1, k, 0)}, std::vector<MotObject>{obj(9, k, 0)});
+    none.add_frame(std::vector<MotObject>{obj(1, k, 0)}, std::vector<MotObject>{obj(9, k + 50, 0)});
+  }
+  EXPECT_DOUBLE_EQ(perfect.summary().idf1, 1.0);
+  EXPECT_DOUBLE_EQ(none.summary().idf1, 0.0);
+  EXPECT_EQ(none.summary().idtp, 0u);
 }
 
 }  // namespace

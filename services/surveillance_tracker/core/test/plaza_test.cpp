@@ -154,7 +154,7 @@ TEST(PlazaScenario, MotaIdSwitchesAndIntrusionLatency) {
   std::printf("plaza: %llu frames, %llu truths, MOTA %.4f, MOTP %.3f m, precision %.4f, recall %.4f, "
               "misses %llu, false positives %llu, id switches %llu, tracks created %llu\n",
               static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.truths), s.mota,
-              s.motp_m, s.precision, s.recall, static_cast<unsigned long long>(s.misses),
+              s.motp, s.precision, s.recall, static_cast<unsigned long long>(s.misses),
               static_cast<unsigned long long>(s.false_positives), static_cast<unsigned long long>(s.id_switches),
               static_cast<unsigned long long>(tracker.counters().tracks_created));
   EXPECT_GT(s.truths, static_cast<uint64_t>(2.5 * (kFrames - kWarmupFrames)));  // all three mostly visible
