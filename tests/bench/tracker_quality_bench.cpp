@@ -104,7 +104,7 @@ struct ClipOutput {
   double ours_ms = 0, base_ms = 0;
 };
 
-// Where a tracker's boxes that match no truth are (--diagnose): on a person but too small or
+// Where argus' boxes that match no truth are (printed after the table): on a person but too small or
 // too large (0 < IoU <= 0.3 with the best truth), or on nobody (a ghost, a shadow, noise).
 struct FalseBoxes {
   uint64_t on_person = 0, on_nobody = 0;
@@ -272,7 +272,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "argus-surveillance config")->capture_default_str();
   app.add_option("--sets", which, "tuned, held-out or all")->check(CLI::IsMember({"tuned", "held-out", "all"}))->capture_default_str();
   app.add_option("--write", write_dir, "Write the first clip of each set (frames, truth.csv, contact sheet) here");
-  app.add_option("--frames", frames, "Frames per clip (0: the recipe's 300)");
+  app.add_option("--frames", frames, "Frames per clip (0: the recipe's 300; the scripted events keep their times)");
   app.add_flag("--vtest", vtest, "Also count tracks on vtest.avi (no truth)");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);

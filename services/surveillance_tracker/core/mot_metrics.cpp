@@ -140,8 +140,10 @@ MotSummary MotAccumulator::summary() const {
   if (s.matches > 0) s.motp = distance_sum_ / static_cast<double>(s.matches);
 
   // IDTP: the one-to-one truth id <-> hypothesis id assignment with the most co-matched
-  // frames. Maximise Σ count by minimising Σ (max − count); pairs never within the
-  // threshold are forbidden.
+  // frames. Maximise Σ count by minimising Σ (max − count) over a matrix with every entry
+  // finite: a pair never within the threshold costs max (it adds nothing). Forbidding those
+  // pairs instead would make the solver maximise the NUMBER of pairs first (its big-M rule)
+  // and miss the best total.
   std::map<uint64_t, int> row, col;
   for (const auto& [id, n] : truth_frames_) row.emplace(id, static_cast<int>(row.size()));
   for (const auto& [id, n] : hyp_frames_) col.emplace(id, static_cast<int>(col.size()));
@@ -150,7 +152,7 @@ MotSummary MotAccumulator::summary() const {
   const int rows = static_cast<int>(row.size()), cols = static_cast<int>(col.size());
   if (most > 0 && rows > 0 && cols > 0) {
     std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols),
-                             std::numeric_limits<double>::infinity());
+                             static_cast<double>(most));
     for (const auto& [pair, n] : pair_frames_) {
       const auto r = static_cast<std::size_t>(row.at(pair.first)), c = static_cast<std::size_t>(col.at(pair.second));
       cost[r * static_cast<std::size_t>(cols) + c] = static_cast<double>(most - n);

@@ -55,6 +55,7 @@ struct MotSummary {
   uint64_t hypothesis_ids = 0;   ///< distinct hypothesis ids seen
   double mota = 0.0;             ///< 1 − (m + fp + mme) / g; 0 frames or no truth: 0
   double motp = 0.0;             ///< mean match distance: [m] on the ground, 1 − IoU for boxes
+                                 ///< (MOTChallenge reports the mean IoU, 1 − this)
   double precision = 0.0;        ///< matches / (matches + fp)
   double recall = 0.0;           ///< matches / truths
   uint64_t idtp = 0;             ///< frames matched under the global one-to-one id assignment
@@ -75,8 +76,9 @@ class MotAccumulator {
   /// Ground positions: `max_distance_m` > 0, a truth and a hypothesis this far apart or
   /// farther never match. Throws argus::Error (usage) otherwise.
   explicit MotAccumulator(double max_distance_m);
-  /// Image boxes: a pair matches when IoU > `min_iou` (0 <= min_iou < 1; 0.3 is the usual
-  /// threshold for surveillance tracks, 0.5 for detections). Throws on a value out of range.
+  /// Image boxes: a pair matches when IoU > `min_iou` (0 <= min_iou < 1; MOTChallenge scores
+  /// at 0.5; argus' evaluation uses 0.3, the issue's, lenient on box size). Throws on a value
+  /// out of range.
   [[nodiscard]] static MotAccumulator for_boxes(double min_iou);
 
   /// Adds one frame of ground positions. Ids must be unique within each list.

@@ -2,7 +2,10 @@
 // Scoring a tracker's boxes against the truth of synthetic_video.hpp (issue 23), the same way
 // for argus-surveillance and the baseline: CLEAR-MOT and IDF1 with IoU > 0.3 (mot_metrics.hpp).
 // A person less than `min_visible` visible (hidden behind another, mostly outside the image)
-// is not required: it is no miss, and a hypothesis on it is no false positive.
+// is not required ("don't care", as in MOTChallenge): the hypotheses are first matched one to
+// one against all truths, and the one matched to such a person is neither a match nor a false
+// positive; it is no miss either. argus is scored on its confirmed tracks, coasting ones
+// included (what it publishes); the baseline on the tracks it confirms in the frame.
 
 #include <vector>
 

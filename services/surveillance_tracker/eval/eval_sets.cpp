@@ -22,13 +22,15 @@ cv::Mat read_image(const std::string& path) {
 cv::Mat median_background(const std::string& video_path, int samples) {
   cv::VideoCapture cap(video_path);
   if (!cap.isOpened()) throw usage_error("cannot open " + video_path + " (install the Debian package opencv-doc)");
-  std::vector<cv::Mat> frames;
-  cv::Mat f;
-  while (cap.read(f)) frames.push_back(f.clone());
-  if (frames.empty()) throw usage_error(video_path + " has no frames");
+  // Every k-th frame, k from the frame count: only the picked frames are kept in memory.
+  const auto count = static_cast<long>(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  const long step = std::max(1L, count / std::max(1, samples));
   std::vector<cv::Mat> picked;
-  const int n = std::max(1, std::min(samples, static_cast<int>(frames.size())));
-  for (int i = 0; i < n; ++i) picked.push_back(frames[static_cast<std::size_t>(i) * frames.size() / static_cast<std::size_t>(n)]);
+  cv::Mat f;
+  for (long i = 0; cap.read(f) && static_cast<int>(picked.size()) < std::max(1, samples); ++i) {
+    if (i % step == 0) picked.push_back(f.clone());
+  }
+  if (picked.empty()) throw usage_error(video_path + " has no frames");
   cv::Mat out(picked[0].size(), CV_8UC3);
   std::vector<uint8_t> v(picked.size());
   for (int y = 0; y < out.rows; ++y) {
@@ -65,7 +67,8 @@ std::vector<EvalSet> standard_sets(const std::string& dir) {
     r.disturbances.noise_sigma = 3.0;
     r.disturbances.jpeg_quality = 80;
   });
-  // Held out: other seeds on the walkway, and three backgrounds never used while tuning.
+  // Held out: other seeds on the walkway (the tuned background, new people, paths and
+  // cameras), and three backgrounds never used while tuning.
   add("walkway-unseen", true, walkway, {101, 102, 103, 104}, [](SceneRecipe& r) { r.disturbances.shadow_strength = 0.25; });
   add("leuven", true, read_image(dir + "/leuvenA.jpg"), {201, 202, 203, 204}, [](SceneRecipe& r) {
     r.disturbances.noise_sigma = 3.0;

@@ -2,9 +2,10 @@
 // The evaluation sets of the surveillance tracker (issue 23): recipes of synthetic_video.hpp
 // on real backgrounds from the Debian package opencv-doc, split into the sets the tracker's
 // defaults were TUNED on and the HELD-OUT sets that are scored only to report (never to
-// choose a parameter). What differs between them: the background photograph (held-out
-// ones never seen while tuning), the clip seeds, and the disturbances (harder flicker, light
-// steps, stronger compression, faster walkers, more people).
+// choose a parameter). What differs between them: the clip seeds (people, paths, cameras),
+// the background photograph (three held-out sets use photographs never seen while tuning;
+// walkway-unseen keeps the tuned one), and the disturbances (harder flicker, light steps,
+// stronger compression, faster walkers, more people).
 
 #include <opencv2/core.hpp>
 

@@ -99,15 +99,21 @@ Eigen::Vector2d ground_or_throw(const CameraRig& rig, double u, double v) {
   return g;
 }
 
-// From `from` along `dir` until the person (its foot) is outside the image by a margin.
+// Whether a person of 1.95 m standing at `g` is wholly outside the image (below its bottom
+// edge, or beyond a side by more than half a body width).
+bool out_of_view(const CameraRig& rig, const Eigen::Vector2d& g) {
+  const Eigen::Vector2d foot = project(rig, {g.x(), g.y(), 0.0});
+  const Eigen::Vector2d head = project(rig, {g.x(), g.y(), 1.95});
+  const double half_width = 0.35 * std::max(0.0, foot.y() - head.y());
+  return head.y() > rig.size.height || foot.x() + half_width < 0.0 || foot.x() - half_width > rig.size.width;
+}
+
+// From `from` along `dir` [unit, ground] until the person is wholly outside the image.
 Eigen::Vector2d exit_along(const CameraRig& rig, const Eigen::Vector2d& from, const Eigen::Vector2d& dir) {
-  const double w = rig.size.width, h = rig.size.height;
   Eigen::Vector2d p = from;
   for (int i = 0; i < 400; ++i) {
     p += 0.25 * dir;
-    if (p.y() < 0.5) return p;
-    const Eigen::Vector2d px = project(rig, {p.x(), p.y(), 0.0});
-    if (px.x() < -0.08 * w || px.x() > 1.08 * w || px.y() > 1.06 * h) return p;
+    if (p.y() < 0.5 || out_of_view(rig, p)) return p;
   }
   return p;
 }
@@ -349,14 +355,29 @@ Scene make_scene(const SceneRecipe& recipe, uint64_t seed) {
   band_top = std::max(band_top, 0.35 * h);
   if (!(band_bottom > band_top + 0.15 * h)) band_bottom = std::min(h - 1.0, band_top + 0.4 * h);
   const auto band_row = [&](double a, double b) { return band_top + rng.uniform(a, b) * (band_bottom - band_top); };
+  // (Every draw into a named value first: the order in which a call's arguments are
+  // evaluated is unspecified, and the same seed must give the same clip with every compiler.)
   const auto inside = [&](double a, double b) {  // a ground point seen inside the band
-    return ground_or_throw(rig, rng.uniform(0.2, 0.8) * w, band_row(a, b));
+    const double u = rng.uniform(0.2, 0.8) * w;
+    const double v = band_row(a, b);
+    return ground_or_throw(rig, u, v);
   };
-  const auto border = [&](int side) {  // 0 left, 1 right, 2 bottom (near), 3 far end of the band
+  // Where walks start and end: 0 left, 1 right, 2 bottom (near), each wholly outside the
+  // image; 3 the far end of the band, inside the image, where people are small (about 22 px).
+  const auto border = [&](int side) {
     switch (side) {
-      case 0: return ground_or_throw(rig, -0.07 * w, band_row(0.1, 1.0));
-      case 1: return ground_or_throw(rig, 1.07 * w, band_row(0.1, 1.0));
-      case 2: return ground_or_throw(rig, rng.uniform(0.2, 0.8) * w, 1.06 * h);
+      case 0: {
+        const Eigen::Vector2d g = ground_or_throw(rig, 0.0, band_row(0.1, 1.0));
+        return exit_along(rig, g, Eigen::Vector2d(-1.0, 0.0));
+      }
+      case 1: {
+        const Eigen::Vector2d g = ground_or_throw(rig, w - 1.0, band_row(0.1, 1.0));
+        return exit_along(rig, g, Eigen::Vector2d(1.0, 0.0));
+      }
+      case 2: {
+        const Eigen::Vector2d g = ground_or_throw(rig, rng.uniform(0.2, 0.8) * w, h - 1.0);
+        return exit_along(rig, g, Eigen::Vector2d(0.0, -1.0));
+      }
       default: return ground_or_throw(rig, rng.uniform(0.25, 0.75) * w, band_top);
     }
   };
@@ -378,7 +399,10 @@ Scene make_scene(const SceneRecipe& recipe, uint64_t seed) {
     p.height_m = rng.uniform(1.55, 1.95);
     p.speed_mps = rng.uniform(recipe.min_speed_mps, recipe.max_speed_mps);
     const auto colour = [&](double lo, double hi) {
-      cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(rng.uniform(0, 180), rng.uniform(40, 200), rng.uniform(lo, hi)));
+      const int hue = rng.uniform(0, 180);
+      const int saturation = rng.uniform(40, 200);
+      const double value = rng.uniform(lo, hi);
+      cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, saturation, value));
       cv::Mat bgr;
       cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
       return bgr.at<cv::Vec3b>(0, 0);

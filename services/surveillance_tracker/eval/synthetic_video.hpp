@@ -3,7 +3,8 @@
 // it was built on (issue 23): a real photograph or the median of a real video as the static
 // scene, seen by a fixed camera above a ground plane; people of several looks (plain clothes,
 // textured, dark, bright) whose size follows the perspective, walking in and out at the
-// borders, crossing each other, meeting and standing together, pausing, one already in view
+// left, right and bottom borders (from wholly outside the image) and at the far end of the
+// walking band (inside the image, where they are small), crossing each other, meeting and standing together, pausing, one already in view
 // in the first frame; soft shadows at their feet, global flicker, sensor noise and JPEG
 // compression. Every frame comes with the truth: each person's box (the drawn pixels inside
 // the image) and the fraction of the person that is visible (inside the image and not
@@ -11,7 +12,9 @@
 //
 // Deterministic: the same scene and frame index give the same pixels and truth (noise from a
 // cv::RNG seeded by the scene seed and the frame index). Pure: no files (the backgrounds are
-// given as images; see backgrounds.hpp for the ones from opencv-doc).
+// given as images; eval_sets.hpp reads the ones of opencv-doc). The camera model is the
+// textbook pinhole above a plane, kept here beside the truth it produces (common/world's
+// renderer draws 3-D worlds, not people on photographs).
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>

@@ -116,6 +116,18 @@ TEST(MotMetrics, Idf1CountsTheBestOneToOneIdentityOverTheWholeSequence) {
   EXPECT_DOUBLE_EQ(s.id_switches_per_100_tracks(), 50.0);
 }
 
+TEST(MotMetrics, Idf1TakesTheBestTotalNotTheMostPairs) {
+  // A with X for 10 frames, A with Y once, B with X once, B never with Y: the best one-to-one
+  // assignment is A-X (IDTP 10), not A-Y + B-X (2 pairs, IDTP 2).
+  MotAccumulator acc(1.0);
+  for (int k = 0; k < 10; ++k) {
+    acc.add_frame(std::vector<MotObject>{obj(1, 0, 0)}, std::vector<MotObject>{obj(20, 0, 0)});  // A-X
+  }
+  acc.add_frame(std::vector<MotObject>{obj(1, 0, 0), obj(2, 50, 0)},
+                std::vector<MotObject>{obj(21, 0, 0), obj(20, 50, 0)});  // A-Y, B-X
+  EXPECT_EQ(acc.summary().idtp, 10u);
+}
+
 TEST(MotMetrics, Idf1IsOneForPerfectTrackingAndZeroWithoutMatches) {
   MotAccumulator perfect(1.0), none(1.0);
   for (int k = 0; k < 5; ++k) {

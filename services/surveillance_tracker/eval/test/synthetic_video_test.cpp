@@ -26,7 +26,10 @@ TEST(SyntheticVideo, ProjectionAndBackProjectionAgree) {
   const Eigen::Vector2d px = project(rig, {g.x(), g.y(), 0.0});
   EXPECT_NEAR(px.x(), 100.0, 1e-9);
   EXPECT_NEAR(px.y(), 250.0, 1e-9);
-  EXPECT_FALSE(ground_at_pixel(rig, {192.0, 0.0}, g) && g.y() < 0.0);
+  // 200 px above the image: 46° above the optical axis of a camera pitched down 30°, so 16°
+  // above the horizon; the top row itself still looks 6.5° down at the ground.
+  EXPECT_FALSE(ground_at_pixel(rig, {192.0, -200.0}, g));
+  EXPECT_TRUE(ground_at_pixel(rig, {192.0, 0.0}, g));
 }
 
 TEST(SyntheticVideo, APersonWalksPausesAndLeaves) {
