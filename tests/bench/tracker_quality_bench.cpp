@@ -49,36 +49,18 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
+// A set's clips (or all sets of a split) scored as one, and the trackers' time on them.
 struct Totals {
-  MotSummary sum;   // counts summed over clips
-  double idtp = 0;  // for IDF1 over the set
+  std::vector<MotSummary> clips;
   double ms = 0;
   uint64_t frames = 0;
-  uint64_t truth_ids = 0;
   void add(const MotSummary& s, double clip_ms, uint64_t clip_frames) {
-    sum.truths += s.truths;
-    sum.hypotheses += s.hypotheses;
-    sum.matches += s.matches;
-    sum.misses += s.misses;
-    sum.false_positives += s.false_positives;
-    sum.id_switches += s.id_switches;
-    idtp += static_cast<double>(s.idtp);
-    truth_ids += s.truth_ids;
+    clips.push_back(s);
     ms += clip_ms;
     frames += clip_frames;
   }
-  [[nodiscard]] double mota() const {
-    return sum.truths ? 1.0 - static_cast<double>(sum.misses + sum.false_positives + sum.id_switches) / static_cast<double>(sum.truths) : 0.0;
-  }
-  [[nodiscard]] double idf1() const {
-    return sum.truths + sum.hypotheses ? 2.0 * idtp / static_cast<double>(sum.truths + sum.hypotheses) : 0.0;
-  }
-  [[nodiscard]] double precision() const {
-    return sum.matches + sum.false_positives ? static_cast<double>(sum.matches) / static_cast<double>(sum.matches + sum.false_positives) : 0.0;
-  }
-  [[nodiscard]] double recall() const { return sum.truths ? static_cast<double>(sum.matches) / static_cast<double>(sum.truths) : 0.0; }
+  [[nodiscard]] MotSummary sum() const { return combined(clips); }
   [[nodiscard]] double fps() const { return ms > 0 ? 1000.0 * static_cast<double>(frames) / ms : 0.0; }
-  [[nodiscard]] double switches_per_100() const { return truth_ids ? 100.0 * static_cast<double>(sum.id_switches) / static_cast<double>(truth_ids) : 0.0; }
 };
 
 void print_header() {
@@ -87,10 +69,11 @@ void print_header() {
 }
 
 void print_row(const std::string& set, const char* split, const char* tracker, const Totals& t) {
+  const MotSummary s = t.sum();
   std::printf("%-12s %-6s %-14s %6.3f %6.3f %6.3f %6.3f %5llu %7.1f %6llu %6llu %8.0f\n", set.c_str(), split, tracker,
-              t.mota(), t.idf1(), t.precision(), t.recall(), static_cast<unsigned long long>(t.sum.id_switches),
-              t.switches_per_100(), static_cast<unsigned long long>(t.sum.false_positives),
-              static_cast<unsigned long long>(t.sum.misses), t.fps());
+              s.mota, s.idf1, s.precision, s.recall, static_cast<unsigned long long>(s.id_switches),
+              s.id_switches_per_100_tracks(), static_cast<unsigned long long>(s.false_positives),
+              static_cast<unsigned long long>(s.misses), t.fps());
 }
 
 void draw(cv::Mat& img, const cv::Rect2d& r, const cv::Scalar& colour, uint64_t id) {
@@ -142,9 +125,10 @@ struct FalseBoxes {
     }
   }
 };
-FalseBoxes g_false_boxes;
 
-ClipOutput run_clip(const eval::Scene& scene, const SurveillanceParams& params, const std::string& write_dir) {
+
+ClipOutput run_clip(const eval::Scene& scene, const SurveillanceParams& params, const std::string& write_dir,
+                    FalseBoxes& false_boxes) {
   SurveillanceTracker ours(params);
   eval::Mog2IouTracker base;
   auto acc_ours = MotAccumulator::for_boxes(eval::kMinIou), acc_base = MotAccumulator::for_boxes(eval::kMinIou);
@@ -169,7 +153,7 @@ ClipOutput run_clip(const eval::Scene& scene, const SurveillanceParams& params, 
     out.base_ms += ms_since(t0);
     const std::vector<MotBox> ours_boxes = eval::confirmed_boxes(r.tracks);
     eval::score_frame(acc_ours, f.truth, ours_boxes);
-    g_false_boxes.add(f.truth, ours_boxes);
+    false_boxes.add(f.truth, ours_boxes);
     eval::score_frame(acc_base, f.truth, base_boxes);
     if (!write_dir.empty()) {
       char name[64];
@@ -287,6 +271,7 @@ int main(int argc, char** argv) {
     std::printf("argus-surveillance config: %s; clips 384x288 grey at 10 Hz; one thread\n\n", config_path.c_str());
     print_header();
     Totals all_ours[2], all_base[2];
+    FalseBoxes false_boxes;
     for (const auto& set : eval::standard_sets(data)) {
       if ((which == "tuned" && set.held_out) || (which == "held-out" && !set.held_out)) continue;
       Totals ours, base;
@@ -294,7 +279,8 @@ int main(int argc, char** argv) {
       for (const uint64_t seed : set.seeds) {
         eval::Scene scene = eval::make_scene(set.recipe, seed);
         if (frames > 0) scene.frames = frames;
-        const ClipOutput c = run_clip(scene, params, first && !write_dir.empty() ? write_dir + "/" + set.name : "");
+        const ClipOutput c =
+            run_clip(scene, params, first && !write_dir.empty() ? write_dir + "/" + set.name : "", false_boxes);
         first = false;
         ours.add(c.ours, c.ours_ms, static_cast<uint64_t>(scene.frames));
         base.add(c.base, c.base_ms, static_cast<uint64_t>(scene.frames));
@@ -316,10 +302,10 @@ int main(int argc, char** argv) {
     }
     std::printf("argus boxes with IoU <= %.1f to every person: %llu on a person (%llu beside a good box; %llu smaller, "
                 "%llu larger), %llu on nobody\n",
-                eval::kMinIou, static_cast<unsigned long long>(g_false_boxes.on_person),
-                static_cast<unsigned long long>(g_false_boxes.beside_a_match),
-                static_cast<unsigned long long>(g_false_boxes.smaller), static_cast<unsigned long long>(g_false_boxes.larger),
-                static_cast<unsigned long long>(g_false_boxes.on_nobody));
+                eval::kMinIou, static_cast<unsigned long long>(false_boxes.on_person),
+                static_cast<unsigned long long>(false_boxes.beside_a_match),
+                static_cast<unsigned long long>(false_boxes.smaller), static_cast<unsigned long long>(false_boxes.larger),
+                static_cast<unsigned long long>(false_boxes.on_nobody));
     if (vtest) vtest_stats(data, params);
   } catch (const argus::Error& e) {
     std::fprintf(stderr, "tracker_quality_bench: %s\n", e.what());

@@ -26,28 +26,51 @@ MotAccumulator MotAccumulator::for_boxes(double min_iou) {
   return MotAccumulator(1.0 - min_iou);
 }
 
-void MotAccumulator::add_frame(std::span<const MotObject> truths, std::span<const MotObject> hypotheses) {
+namespace {
+
+// Ids and the truths x hypotheses distance matrix of one frame, for the general add_frame.
+template <typename T, typename Distance>
+void add_objects(MotAccumulator& acc, std::span<const T> truths, std::span<const T> hypotheses, Distance distance) {
   std::vector<uint64_t> t_ids, h_ids;
   std::vector<double> d;
   d.reserve(truths.size() * hypotheses.size());
   for (const auto& t : truths) t_ids.push_back(t.id);
   for (const auto& h : hypotheses) h_ids.push_back(h.id);
   for (const auto& t : truths) {
-    for (const auto& h : hypotheses) d.push_back((t.position_m - h.position_m).norm());
+    for (const auto& h : hypotheses) d.push_back(distance(t, h));
   }
-  add_frame(std::span<const uint64_t>(t_ids), std::span<const uint64_t>(h_ids), std::span<const double>(d));
+  acc.add_frame(std::span<const uint64_t>(t_ids), std::span<const uint64_t>(h_ids), std::span<const double>(d));
+}
+
+// The rates of a summary from its counts and the summed match distance: the one place of the
+// formulas, for one sequence (summary) and for a set of them (combined).
+void derive_rates(MotSummary& s, double distance_sum) {
+  s.mota = s.precision = s.recall = s.motp = s.idf1 = s.idp = s.idr = 0.0;
+  if (s.truths > 0) {
+    const auto errors = static_cast<double>(s.misses + s.false_positives + s.id_switches);
+    s.mota = 1.0 - errors / static_cast<double>(s.truths);
+    s.recall = static_cast<double>(s.matches) / static_cast<double>(s.truths);
+    s.idr = static_cast<double>(s.idtp) / static_cast<double>(s.truths);
+  }
+  if (s.matches + s.false_positives > 0) {
+    s.precision = static_cast<double>(s.matches) / static_cast<double>(s.matches + s.false_positives);
+  }
+  if (s.matches > 0) s.motp = distance_sum / static_cast<double>(s.matches);
+  if (s.truths + s.hypotheses > 0) {
+    s.idf1 = 2.0 * static_cast<double>(s.idtp) / static_cast<double>(s.truths + s.hypotheses);
+  }
+  if (s.hypotheses > 0) s.idp = static_cast<double>(s.idtp) / static_cast<double>(s.hypotheses);
+}
+
+}  // namespace
+
+void MotAccumulator::add_frame(std::span<const MotObject> truths, std::span<const MotObject> hypotheses) {
+  add_objects(*this, truths, hypotheses,
+              [](const MotObject& t, const MotObject& h) { return (t.position_m - h.position_m).norm(); });
 }
 
 void MotAccumulator::add_frame(std::span<const MotBox> truths, std::span<const MotBox> hypotheses) {
-  std::vector<uint64_t> t_ids, h_ids;
-  std::vector<double> d;
-  d.reserve(truths.size() * hypotheses.size());
-  for (const auto& t : truths) t_ids.push_back(t.id);
-  for (const auto& h : hypotheses) h_ids.push_back(h.id);
-  for (const auto& t : truths) {
-    for (const auto& h : hypotheses) d.push_back(1.0 - iou(t.box_px, h.box_px));
-  }
-  add_frame(std::span<const uint64_t>(t_ids), std::span<const uint64_t>(h_ids), std::span<const double>(d));
+  add_objects(*this, truths, hypotheses, [](const MotBox& t, const MotBox& h) { return 1.0 - iou(t.box_px, h.box_px); });
 }
 
 void MotAccumulator::add_frame(std::span<const uint64_t> truth_ids, std::span<const uint64_t> hypothesis_ids,
@@ -129,16 +152,6 @@ MotSummary MotAccumulator::summary() const {
   MotSummary s = sum_;
   s.truth_ids = truth_frames_.size();
   s.hypothesis_ids = hyp_frames_.size();
-  if (s.truths > 0) {
-    const auto errors = static_cast<double>(s.misses + s.false_positives + s.id_switches);
-    s.mota = 1.0 - errors / static_cast<double>(s.truths);
-    s.recall = static_cast<double>(s.matches) / static_cast<double>(s.truths);
-  }
-  if (s.matches + s.false_positives > 0) {
-    s.precision = static_cast<double>(s.matches) / static_cast<double>(s.matches + s.false_positives);
-  }
-  if (s.matches > 0) s.motp = distance_sum_ / static_cast<double>(s.matches);
-
   // IDTP: the one-to-one truth id <-> hypothesis id assignment with the most co-matched
   // frames. Maximise Σ count by minimising Σ (max − count) over a matrix with every entry
   // finite: a pair never within the threshold costs max (it adds nothing). Forbidding those
@@ -168,11 +181,27 @@ MotSummary MotAccumulator::summary() const {
       if (it != pair_frames_.end()) s.idtp += it->second;
     }
   }
-  if (s.truths + s.hypotheses > 0) {
-    s.idf1 = 2.0 * static_cast<double>(s.idtp) / static_cast<double>(s.truths + s.hypotheses);
+  derive_rates(s, distance_sum_);
+  return s;
+}
+
+MotSummary combined(std::span<const MotSummary> parts) {
+  MotSummary s;
+  double distance_sum = 0.0;
+  for (const MotSummary& p : parts) {
+    s.frames += p.frames;
+    s.truths += p.truths;
+    s.hypotheses += p.hypotheses;
+    s.matches += p.matches;
+    s.misses += p.misses;
+    s.false_positives += p.false_positives;
+    s.id_switches += p.id_switches;
+    s.truth_ids += p.truth_ids;
+    s.hypothesis_ids += p.hypothesis_ids;
+    s.idtp += p.idtp;
+    distance_sum += p.motp * static_cast<double>(p.matches);
   }
-  if (s.hypotheses > 0) s.idp = static_cast<double>(s.idtp) / static_cast<double>(s.hypotheses);
-  if (s.truths > 0) s.idr = static_cast<double>(s.idtp) / static_cast<double>(s.truths);
+  derive_rates(s, distance_sum);
   return s;
 }
 

@@ -68,6 +68,10 @@ struct MotSummary {
   }
 };
 
+/// Several sequences scored as one set (clips of an evaluation set): their counts summed,
+/// IDTP summed (each sequence has its own identities), the rates derived from the sums.
+[[nodiscard]] MotSummary combined(std::span<const MotSummary> parts);
+
 /// Intersection over union of two boxes; 0 when either is empty.
 [[nodiscard]] double iou(const cv::Rect2d& a, const cv::Rect2d& b);
 

@@ -128,6 +128,20 @@ TEST(MotMetrics, Idf1TakesTheBestTotalNotTheMostPairs) {
   EXPECT_EQ(acc.summary().idtp, 10u);
 }
 
+TEST(MotMetrics, SequencesCombineByTheirCountsNotByAveragingTheirRates) {
+  MotAccumulator a(1.0), b(1.0);
+  for (int k = 0; k < 9; ++k) a.add_frame(std::vector<MotObject>{obj(1, k, 0)}, std::vector<MotObject>{obj(5, k, 0)});
+  b.add_frame(std::vector<MotObject>{obj(1, 0, 0)}, std::vector<MotObject>{});  // one miss
+  const std::vector<MotSummary> parts{a.summary(), b.summary()};
+  const MotSummary s = combined(parts);
+  EXPECT_EQ(s.truths, 10u);
+  EXPECT_EQ(s.misses, 1u);
+  EXPECT_EQ(s.truth_ids, 2u);  // each sequence has its own identities
+  EXPECT_EQ(s.idtp, 9u);
+  EXPECT_DOUBLE_EQ(s.mota, 0.9);  // not (1 + 0) / 2
+  EXPECT_DOUBLE_EQ(s.idf1, 18.0 / 19.0);
+}
+
 TEST(MotMetrics, Idf1IsOneForPerfectTrackingAndZeroWithoutMatches) {
   MotAccumulator perfect(1.0), none(1.0);
   for (int k = 0; k < 5; ++k) {
