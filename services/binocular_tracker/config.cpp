@@ -48,6 +48,8 @@ GazeTrackerSetup setup_of(const config::BinocularTrackerConfig& cfg) {
   t.fixation_vergence_gain_per_s = cfg.fixation().vergence_gain_per_s();
   t.template_refresh_score = cfg.fixation().template_refresh_score();
   t.cue_max_age_s = cfg.cue_max_age_s();
+  t.target_width_m = cfg.fixation().target_width_m();
+  t.flow_check_px_s = cfg.pursuit().flow_check_px_s();
   t.fovea_crop_px = static_cast<int>(cfg.fovea_crop_px());
 
   GazeStateParams& st = s.gaze.state;
@@ -67,6 +69,10 @@ GazeTrackerSetup setup_of(const config::BinocularTrackerConfig& cfg) {
   fx.template_px = static_cast<int>(cfg.fixation().template_px());
   fx.search_radius_px = static_cast<int>(cfg.fixation().search_radius_px());
   fx.min_score = cfg.fixation().min_score();
+  fx.acquire_change_grey = cfg.fixation().acquire_change_grey();
+  fx.acquire_window_px = static_cast<int>(cfg.fixation().acquire_window_px());
+  fx.acquire_min_moved_px = static_cast<int>(cfg.fixation().acquire_min_moved_px());
+  fx.max_template_width_px = static_cast<int>(cfg.fixation().max_template_width_px());
 
   const auto& p = cfg.pursuit();
   s.gaze.target_motion.fovea_px = static_cast<int>(p.fovea_px());
@@ -117,6 +123,8 @@ void check_config(const config::BinocularTrackerConfig& cfg, const config::Loade
   const auto& fx = cfg.fixation();
   loaded.check(fx.template_refresh_score() > fx.min_score(), "fixation.template_refresh_score",
                "must be above fixation.min_score");
+  loaded.check(fx.max_template_width_px() >= fx.template_px(), "fixation.max_template_width_px",
+               "must be at least fixation.template_px");
   const auto& l = cfg.lens();
   loaded.check(l.focus_min_dioptre() < l.focus_max_dioptre(), "lens.focus_min_dioptre",
                "must be below lens.focus_max_dioptre");

@@ -67,7 +67,8 @@ std::string format_summary(const GazeSummary& s) {
   if (s.dropped > 0) out << ", " << s.dropped << " frames skipped (the tracker fell behind)";
   const GazeTrackerCounters& c = s.counters;
   out << "; cues " << c.cues << " (" << c.ignored_cues << " ignored), flow failures " << c.flow_failures
-      << ", template refreshes " << c.template_refreshes << ", inconsistent matches " << c.inconsistent_matches << "\n";
+      << ", flows overruled by the correlation " << c.flow_overruled << ", template refreshes " << c.template_refreshes << ", inconsistent matches " << c.inconsistent_matches
+      << ", targets acquired by motion " << c.acquired_by_motion << " (at the centre " << c.acquired_at_centre << ")\n";
   return out.str();
 }
 

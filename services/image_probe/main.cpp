@@ -14,19 +14,13 @@
 #include "common/convert/image.hpp"
 #include "common/core/checksum.hpp"
 #include "common/core/log.hpp"
+#include "common/core/statistics.hpp"
 #include "common/core/time.hpp"
 #include "common/dds/reader.hpp"
 #include "common/dds/status_publisher.hpp"
 #include "image_probe.pb.h"
 
 namespace {
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 int run(const argus::config::ImageProbeConfig& cfg, uint32_t domain,
         argus::app::ShutdownSignal& shutdown) {
@@ -98,8 +92,8 @@ int run(const argus::config::ImageProbeConfig& cfg, uint32_t domain,
   std::printf(", %" PRIu64 " dropped, %" PRIu64 " lost, %" PRIu64 " invalid", reader.dropped(),
               reader.lost(), invalid);
   if (!latencies_ms.empty()) {
-    std::printf("; latency p50 %.3f ms, p99 %.3f ms", percentile(latencies_ms, 0.5),
-                percentile(latencies_ms, 0.99));
+    std::printf("; latency p50 %.3f ms, p99 %.3f ms", argus::percentile(latencies_ms, 0.5),
+                argus::percentile(latencies_ms, 0.99));
   }
   std::printf("%s\n", timed_out ? "; TIMED OUT before the expected count" : "");
   std::fflush(stdout);

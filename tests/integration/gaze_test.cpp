@@ -84,6 +84,8 @@ TEST(SurveillanceScenario, TheHeadFixatesTheIntruderPursuesMeasuresDepthAndRepea
   EXPECT_GT(report_value(a.report, "truth_frames"), 100) << a.report;
   EXPECT_EQ(report_value(a.report, "off_target_frames"), 0) << a.report;
   EXPECT_LT(report_value(a.report, "max_on_target_error_px"), 5.0) << a.report;
+  EXPECT_LT(report_value(a.report, "p95_on_target_error_px"), 5.0) << a.report;
+  EXPECT_LE(report_value(a.report, "losses"), 1) << a.report;  // issue 30: at most one loss
   // Depth under 3 % at 3-8 m (the walker comes from 9 m to 4.4 m).
   EXPECT_GT(report_value(a.report, "depth_frames"), 50) << a.report;
   EXPECT_LT(report_value(a.report, "max_depth_error"), 3.0) << a.report;  // printed in %

@@ -2,11 +2,13 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "common/core/checksum.hpp"
 #include "common/core/error.hpp"
 #include "common/core/geometry.hpp"
 #include "common/core/log.hpp"
+#include "common/core/statistics.hpp"
 #include "common/core/time.hpp"
 #include "common/core/utf8.hpp"
 
@@ -151,6 +153,17 @@ TEST(Utf8, KeepsValidTextAndReplacesBadBytes) {
   EXPECT_EQ(valid_utf8("\xED\xA0\x80"), bad + bad + bad);        // surrogate U+D800
   EXPECT_EQ(valid_utf8("\xF4\x90\x80\x80"), bad + bad + bad + bad);  // above U+10FFFF
   EXPECT_EQ(valid_utf8(std::string("a\0b", 3)), std::string("a\0b", 3));
+}
+
+TEST(Statistics, PercentileIsTheNearestRank) {
+  EXPECT_EQ(percentile({}, 0.5), 0.0);
+  EXPECT_EQ(percentile({3, 1, 2}, 0.5), 2.0);
+  EXPECT_EQ(percentile({3, 1, 2}, 0.0), 1.0);
+  EXPECT_EQ(percentile({3, 1, 2}, 1.0), 3.0);
+  std::vector<double> v;
+  for (int i = 1; i <= 100; ++i) v.push_back(i);
+  EXPECT_EQ(percentile(v, 0.95), 95.0);  // rank 0.95 × 99 = 94.05 → the 95th value
+  EXPECT_EQ(percentile(v, 7.0), 100.0);  // clamped
 }
 
 }  // namespace

@@ -24,14 +24,71 @@ struct FixationParams {
   int search_radius_px = 24;
   /// A best NCC below this is "target not found". Chosen: 0.6. In (−1, 1).
   double min_score = 0.6;
+  /// Acquisition after a gross saccade (acquire_moving_target): a pixel moved when its grey
+  /// level changed by more than this between two frames, the background's shift
+  /// compensated. Chosen: 20 grey levels (sensor noise is a few; a walker's edge some 50+). > 0.
+  double acquire_change_grey = 20.0;
+  /// Columns searched on each side of the image centre [px]. Chosen: 96 px: a 0.5 m walker
+  /// at 7 m is 65 px wide with the 25 mm zoom (f = 909 px) and a cue 0.4 m off puts its far
+  /// edge 85 px from the centre. >= 1.
+  int acquire_window_px = 96;
+  /// The widest template [px] (template_width widens the template_px square until it has
+  /// horizontal structure). Chosen: 96 px, a 0.5 m walker at 5 m with its edges. >= template_px.
+  int max_template_width_px = 96;
+  /// Fewer moved pixels than this in the band's moved columns (half of a column or more
+  /// changed): nothing moves there, and the target is taken where the saccade looked (the
+  /// centre). Chosen: 20. >= 1.
+  int acquire_min_moved_px = 20;
 };
 
 void validate(const FixationParams& p);
 
-/// The template: a copy of the centred template_px square of `image` (the target as this eye
-/// sees it at fixation). Empty for an image that fails check_image or is smaller than the
-/// template.
-[[nodiscard]] cv::Mat fovea_template(const cv::Mat& image, const FixationParams& params);
+/// The template: a copy of the `width_px` (0: template_px) by template_px rectangle of
+/// `image` centred `offset_px` from the image centre (the target as this eye sees it at
+/// fixation; sub-pixel offsets interpolate). Empty for an image that fails check_image, is
+/// smaller than the template, or when the rectangle leaves the image.
+[[nodiscard]] cv::Mat fovea_template(const cv::Mat& image, const FixationParams& params,
+                                     const Eigen::Vector2d& offset_px = Eigen::Vector2d::Zero(),
+                                     int width_px = 0);
+
+/// Where the target is after a gross saccade. Seed 001 §2.2 takes it at the fovea centre; the
+/// saccade aims at the surveillance tracker's ground position, and a cue 0.2 m off at 8 m
+/// puts a 0.5 m wide walker's centre 20-30 px beside the centre: a template cut there holds
+/// the ground beside the walker, which the correlation then fixates (measured). What moves
+/// between two frames, in the horizontal band of the template's height through the centre,
+/// is the target. The head is still settling (the background moved 3-4 px between the two
+/// frames, measured), so the background's shift is compensated: the head's prediction of it,
+/// refined within ±2 px to the shift that leaves the smallest median difference (the
+/// background fills most of the band). The changed columns
+/// are grouped (gaps up to `join_gap_px`, about a target's width, so that the leading and
+/// trailing edges of a plainly coloured walker join); the group nearest the centre is the
+/// target: the template is centred on it (template_width then takes both its edges); a target
+/// wider than max_template_width_px: the least move that puts the widest template inside it.
+/// The template's width at `offset_px` from the centre of `image`: the narrowest of
+/// template_px, template_px + 16, ... max_template_width_px whose horizontal structure
+/// (the sum of squared horizontal gradients) is at least kMinHorizontalStructure of its
+/// vertical and not nil: a template inside a plainly coloured or horizontally striped walker has almost
+/// none, and the two eyes' matches slide along it (the aperture problem; measured: 10 % of
+/// depth); the walker's edges give it. template_px for an image that fails check_image.
+[[nodiscard]] int template_width(const cv::Mat& image, const Eigen::Vector2d& offset_px,
+                                 const FixationParams& params);
+
+struct TargetAcquisition {
+  /// kOk; errors of check_image; kSizeMismatch (the two images differ in size or are smaller
+  /// than the band); kNonFinite (a NaN shift or gap); kDegenerate (fewer than acquire_min_moved_px
+  /// pixels moved: nothing to acquire).
+  Status status = Status::kDegenerate;
+  double offset_x_px = 0.0;  ///< the template's column − the image centre's [px]
+  double width_px = 0.0;     ///< of the chosen group of moved columns [px]
+  int moved_px = 0;          ///< moved pixels in the band's moved columns
+  Eigen::Vector2d background_shift_px = Eigen::Vector2d::Zero();  ///< refined, previous → current [px]
+};
+
+/// `predicted_shift_px`: the background's image motion from `previous` to `current` that the
+/// head's own motion predicts [px] (head_induced_image_velocity × the frame interval).
+[[nodiscard]] TargetAcquisition acquire_moving_target(const cv::Mat& previous, const cv::Mat& current,
+                                                      const Eigen::Vector2d& predicted_shift_px,
+                                                      double join_gap_px, const FixationParams& params);
 
 struct FixationMeasurement {
   /// kOk; errors of check_image for the image or the template; kSizeMismatch (the search

@@ -113,6 +113,8 @@ void validate(const GazeTrackerParams& p) {
           "template_refresh_score", "must be <= 1");
   require(positive(p.max_vertical_disparity_px), "max_vertical_disparity_px", "must be > 0");
   require(positive(p.max_disparity_jump_px), "max_disparity_jump_px", "must be > 0");
+  require(positive(p.flow_check_px_s), "flow_check_px_s", "must be finite and > 0");
+  require(positive(p.target_width_m), "target_width_m", "must be finite and > 0");
   require(positive(p.cue_max_age_s), "cue_max_age_s", "must be finite and > 0");
   require(positive(p.aperture_reached_tolerance), "aperture_reached_tolerance", "must be > 0");
   require(std::isfinite(p.aperture_roi_fraction) && p.aperture_roi_fraction > 0.0 &&
@@ -217,6 +219,8 @@ bool GazeTracker::measure_flow(const EyeIntrinsics& lk, const EyeIntrinsics& rk,
                              std::fabs(c.head.lens.aperture_f_number - ap) <= tol;
   if (!same_exposure) ++counters_.exposure_changes;
   std::array<EyeMeasurement, 2> m{};
+  std::array<Eigen::Vector2d, 2> ncc_own{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<bool, 2> ncc_valid{false, false};
   for (Eye eye : {Eye::kLeft, Eye::kRight}) {
     const bool left = eye == Eye::kLeft;
     const double f = left ? lk.fx_px : rk.fx_px;
@@ -242,9 +246,57 @@ bool GazeTracker::measure_flow(const EyeIntrinsics& lk, const EyeIntrinsics& rk,
     } else {
       ++counters_.flow_failures;
     }
+    // The correlation's rate over the same frames: ė = q, so q'_ncc = ė − p (checked below).
+    if (a.errors_valid && c.errors_valid && dt > 0.0) {
+      const Eigen::Vector2d e_dot =
+          ((left ? c.left_error : c.right_error) - (left ? a.left_error : a.right_error)) / (2.0 * dt);
+      ncc_own[left ? 0 : 1] = e_dot - p.px_s;
+      ncc_valid[left ? 0 : 1] = ncc_own[left ? 0 : 1].allFinite();
+    }
     e.position_valid = errors_valid_;
     e.fixation_error_px = left ? left_error_ : right_error_;
   }
+  // The flow checked against the correlation (flow_check_px_s). Where an eye's flow has no
+  // estimate, its q'_ncc stands for it. Vertically, per eye: a flow that differs from q'_ncc
+  // by more than the check is replaced by it. Horizontally, on the two eyes' mean only: both
+  // flows are shifted by the difference of the means, so that what the vergence and the
+  // depth read, the difference between the eyes' flows, stays the flow's.
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (ncc_valid[k] && !m[k].velocity_valid) {
+      m[k].velocity_valid = true;
+      m[k].own_velocity_px_s = ncc_own[k];
+    }
+  }
+  bool overruled = false;
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (!ncc_valid[k] || std::fabs(ncc_own[k].y() - m[k].own_velocity_px_s.y()) <= setup_.tracker.flow_check_px_s) {
+      continue;
+    }
+    m[k].own_velocity_px_s.y() = ncc_own[k].y();
+    overruled = true;
+  }
+  if (ncc_valid[0] && ncc_valid[1] && m[0].velocity_valid && m[1].velocity_valid) {
+    // The flow disparity (what the vergence follows) against the correlation's: a flow that
+    // read the background beside the walker in one eye (measured: 217 and 82 px/s in the two
+    // eyes while the walker moved at 150 px/s in both) would verge the eyes off the target,
+    // and the correlation corrects the vergence only every n-th frame.
+    const double flow_disparity = m[0].own_velocity_px_s.x() - m[1].own_velocity_px_s.x();
+    const double ncc_disparity = ncc_own[0].x() - ncc_own[1].x();
+    if (std::fabs(flow_disparity - ncc_disparity) > setup_.tracker.flow_check_px_s) {
+      const double mean = 0.5 * (m[0].own_velocity_px_s.x() + m[1].own_velocity_px_s.x());
+      m[0].own_velocity_px_s.x() = mean + 0.5 * ncc_disparity;
+      m[1].own_velocity_px_s.x() = mean - 0.5 * ncc_disparity;
+      overruled = true;
+    }
+    const double shift = 0.5 * (ncc_own[0].x() + ncc_own[1].x()) -
+                         0.5 * (m[0].own_velocity_px_s.x() + m[1].own_velocity_px_s.x());
+    if (std::fabs(shift) > setup_.tracker.flow_check_px_s) {
+      m[0].own_velocity_px_s.x() += shift;
+      m[1].own_velocity_px_s.x() += shift;
+      overruled = true;
+    }
+  }
+  if (overruled) ++counters_.flow_overruled;
   // The flow over frames t−2 … t measures the motion at t−1.
   pursuit_.update(b.stamp_ns, m[0], m[1]);
   status->left_flow_px_s = m[0].own_velocity_px_s;
@@ -405,12 +457,35 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     lg = grey(frame.left);
     rg = grey(frame.right);
     ++visual_frames_;
-    history_.push_back({frame.stamp_ns, lg, rg, frame.head});
+    history_.push_back({frame.stamp_ns, lg, rg, frame.head, false, {}, {}});
     if (history_.size() > 3) history_.erase(history_.begin());
     if (template_.empty()) {
-      const cv::Mat t = fovea_template(lg, fp);  // the target is where the saccade looked
-      if (!t.empty()) template_ = t;
+      // After a gross saccade: the target is what moves near where the saccade looked
+      // (acquire_moving_target), which takes the settle frame and the next.
       left_error_ = right_error_ = Eigen::Vector2d::Zero();
+      if (history_.size() < 2) return;
+      const EyeFrame& previous = history_[history_.size() - 2];
+      const kinematics::EyePoses poses = kinematics::eye_poses(setup_.geometry, q);
+      const Eigen::Vector3d eyes =
+          0.5 * (poses.T_world_left_camera.translation() + poses.T_world_right_camera.translation());
+      const double range = have_plan_ ? (plan_.aim_world - eyes).norm() : setup_.gaze.pursuit.fallback_depth_m;
+      // The background's shift between the two frames that the head's motion predicts.
+      const double dt = time::ns_to_s(frame.stamp_ns - previous.stamp_ns);
+      const ImageVelocity p = head_induced_image_velocity(setup_.geometry, q, joint_rates(frame.head), Eye::kLeft,
+                                                          Eigen::Vector2d::Zero(), range, frame.left_camera.fx_px);
+      const Eigen::Vector2d shift = p.status == Status::kOk ? Eigen::Vector2d(p.px_s * dt) : Eigen::Vector2d::Zero();
+      const TargetAcquisition acq = acquire_moving_target(
+          previous.left, lg, shift, 2.0 * frame.left_camera.fx_px * setup_.tracker.target_width_m / range, fp);
+      Eigen::Vector2d at(acq.status == Status::kOk ? acq.offset_x_px : 0.0, 0.0);
+      cv::Mat t = fovea_template(lg, fp, at, template_width(lg, at, fp));
+      if (t.empty()) {  // too near the image's edge: where the saccade looked
+        at = Eigen::Vector2d::Zero();
+        t = fovea_template(lg, fp, at, template_width(lg, at, fp));
+      }
+      if (t.empty()) return;
+      template_ = t;
+      ++(acq.status == Status::kOk && !at.isZero() ? counters_.acquired_by_motion : counters_.acquired_at_centre);
+      left_error_ = right_error_ = at;
     }
     if (template_.empty()) return;
     // seed 001 §2.2: grey-level cross-correlation in both eyes, near the last position.
@@ -420,7 +495,16 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     st.right_score = mr.score;
     errors_valid_ = ml.status == Status::kOk && mr.status == Status::kOk;
     if (errors_valid_) {
-      const double disparity = ml.error_px.x() - mr.error_px.x();
+      // The target's vergence (the sum of the angles of the rays through it, in px), not the
+      // image disparity: the eyes verge between frames (in Fixation fast, measured 3 px per
+      // frame), which changes the image disparity but not the target's.
+      VergenceAngles rays;
+      const double exl = ml.error_px.x() + principal_shift(frame.left, frame.left_camera).x();
+      const double exr = mr.error_px.x() + principal_shift(frame.right, frame.right_camera).x();
+      const double disparity =
+          target_vergence({q.vergence_left_rad, q.vergence_right_rad}, exl, exr, f, &rays) == Status::kOk
+              ? f * (rays.left_rad + rays.right_rad)
+              : ml.error_px.x() - mr.error_px.x();
       errors_valid_ =
           std::fabs(ml.error_px.y() - mr.error_px.y()) <= setup_.tracker.max_vertical_disparity_px &&
           (!have_disparity_ ||
@@ -435,6 +519,9 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     if (!errors_valid_) return;
     left_error_ = ml.error_px;
     right_error_ = mr.error_px;
+    history_.back().errors_valid = true;
+    history_.back().left_error = ml.error_px;
+    history_.back().right_error = mr.error_px;
     // Not across an aperture change: a brighter (partly saturated) view scores low for a
     // moment, and a template re-cut then would hold the saturated look.
     const bool steady_exposure = std::fabs(frame.head.lens.aperture_f_number - previous_aperture_) <=
@@ -442,9 +529,14 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     if (ml.score < setup_.tracker.template_refresh_score && steady_exposure) {
       const cv::Point2f c(static_cast<float>((lg.cols - 1) / 2.0 + ml.error_px.x()),
                           static_cast<float>((lg.rows - 1) / 2.0 + ml.error_px.y()));
-      cv::Mat t;
-      cv::getRectSubPix(lg, template_.size(), c, t);
-      template_ = t;
+      const cv::Point2f cr(static_cast<float>((rg.cols - 1) / 2.0 + mr.error_px.x()),
+                           static_cast<float>((rg.rows - 1) / 2.0 + mr.error_px.y()));
+      // As wide as it needs to be where the target is now (it grows as the walker comes near).
+      const cv::Size size(template_width(lg, ml.error_px, fp), template_.rows);
+      cv::Mat tl, tr;
+      cv::getRectSubPix(lg, size, c, tl);
+      cv::getRectSubPix(rg, size, cr, tr);
+      cv::addWeighted(tl, 0.5, tr, 0.5, 0.0, template_);
       ++counters_.template_refreshes;
     }
   };

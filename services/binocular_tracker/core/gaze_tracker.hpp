@@ -98,11 +98,28 @@ struct GazeTrackerParams {
   double template_refresh_score = 0.9;
   /// Stereo consistency of the two NCC matches, else the target counts as not seen (a pillar
   /// matched in one eye): vertical disparity |e_l,y − e_r,y| at most max_vertical_disparity_px
-  /// (the eyes share the tilt: a point has no vertical disparity near the centre) and a
-  /// horizontal disparity within max_disparity_jump_px of the last accepted one. Chosen: 3 px
-  /// and 4 px (a walker at 3 m approaching at 1.5 m/s changes it by < 1 px per frame). > 0.
+  /// (the eyes share the tilt: a point has no vertical disparity near the centre) and the
+  /// target's vergence (f times the sum of the two rays' vergence angles, target_vergence: the
+  /// image disparity with the eyes' own vergence motion taken out) within
+  /// max_disparity_jump_px of the last accepted one. Chosen: 3 px and 4 px (a walker at 3 m
+  /// approaching at 1.5 m/s changes it by < 1 px per frame). > 0.
   double max_vertical_disparity_px = 3.0;
   double max_disparity_jump_px = 4.0;
+  /// Check of the flow against the correlation: the target's own image velocity is also
+  /// q'_ncc = ė − p (the NCC error's rate over the same three frames, less the head-induced
+  /// motion p). Where an eye's flow differs from its q'_ncc by more than this [px/s] on an
+  /// axis, the fovea holds more than the target (background beside a narrow walker: the
+  /// flow reads the mixture) and q'_ncc is given to that eye's filter on that axis (per axis:
+  /// a wrong vertical flow must not replace a good horizontal one, which the vergence reads).
+  /// Where the flow has no estimate, q'_ncc is used. Measured: the flow read −12 px/s while
+  /// the walker drifted down at +70 px/s, and the head tilted away from it until it was lost.
+  /// Chosen: 40 px/s (the NCC rate's own noise is about 12 px/s: 1 px over 2 frames). > 0.
+  double flow_check_px_s = 40.0;
+  /// The target's width [m] (a person's), for the acquisition after a gross saccade: moved
+  /// columns up to twice its image width apart are one target (FixationParams::acquire_*;
+  /// twice: a person seen obliquely shows its depth too, measured 63 px for 50 px of width).
+  /// Chosen: 0.5 m, the renderer's person. > 0.
+  double target_width_m = 0.5;
   /// A cue older than this at the frame stamp does not start a saccade [s]. Chosen: 0.5 s. > 0.
   double cue_max_age_s = 0.5;
   /// α-β gains of the world track of the target (x, y ground position [m]), one update per
@@ -225,6 +242,9 @@ struct GazeTrackerCounters {
   uint64_t template_refreshes = 0;
   uint64_t inconsistent_matches = 0;  ///< NCC matches rejected by the stereo consistency check
   uint64_t exposure_changes = 0;      ///< flow measurements skipped across an aperture change
+  uint64_t flow_overruled = 0;        ///< per eye, flows replaced (on an axis) by the correlation's rate
+  uint64_t acquired_by_motion = 0;    ///< gross saccades whose template was cut where the target moved
+  uint64_t acquired_at_centre = 0;    ///< ... cut at the centre (nothing moved near it)
 };
 
 class GazeTracker {
@@ -247,6 +267,8 @@ class GazeTracker {
     int64_t stamp_ns = 0;
     cv::Mat left, right;  ///< grey CV_8U
     dynamics::HeadState head;
+    bool errors_valid = false;  ///< the NCC errors of this frame (for flow_check_px_s)
+    Eigen::Vector2d left_error = Eigen::Vector2d::Zero(), right_error = Eigen::Vector2d::Zero();
   };
 
   void reset_vision(bool keep_filters);

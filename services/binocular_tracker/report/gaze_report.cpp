@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/core/format.hpp"
+#include "common/core/statistics.hpp"
 #include "common/core/time.hpp"
 #include "common/viz/line_plot.hpp"
 
@@ -64,7 +65,9 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
   s.truth = world != nullptr;
   std::vector<world::MoverState> people;
   uint32_t id = 0;  // the person fixated at the last gross saccade
+  bool acquiring = false;  // a gross saccade ended; its first match not seen yet
   double measured_sum = 0, depth_sum = 0;
+  std::vector<double> on_target_errors, depth_errors;
   size_t measured_n = 0;
   for (const GazeFrame& f : log.frames) {
     const double t = time::ns_to_s(f.stamp_ns);
@@ -74,19 +77,29 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
       ++s.transitions;
       if (f.previous_state == "waiting" && f.state == "saccade" && s.first_cue_s < 0) s.first_cue_s = t;
       if (f.previous_state == "fixation" && pursuing(f.state) && s.fixated_s < 0) s.fixated_s = t;
+      if (pursuing(f.previous_state) && f.state == "waiting") ++s.losses;
     }
     FrameTruth truth;
     const bool geometry = world != nullptr && f.head_known && f.cameras_known && f.fx_px > 0 && f.fy_px > 0;
-    if (geometry && f.transitioned && f.previous_state == "saccade" && f.state == "fixation") {
+    if (f.transitioned && f.previous_state == "saccade" && f.state == "fixation") {
+      id = 0;
+      acquiring = true;
+    }
+    const bool tracking = f.state == "fixation" || pursuing(f.state);
+    // The person fixated: the one the first match after the gross saccade is on (the ray
+    // through the matched pixel; the tracker acquires the target beside the centre when the
+    // saccade landed beside it).
+    if (geometry && acquiring && tracking && f.target_visible) {
+      acquiring = false;
+      const Eigen::Vector3d ray_camera(f.left_error_px.x() / f.fx_px, f.left_error_px.y() / f.fy_px, 1.0);
       world::RayHit hit;
-      id = world->ray_cast(f.T_world_left.translation(), f.T_world_left.linear().col(2), 100.0, t, hit) ==
+      id = world->ray_cast(f.T_world_left.translation(), f.T_world_left.linear() * ray_camera, 100.0, t, hit) ==
                        world::Status::kOk &&
                    hit.hit && hit.kind == world::Kind::kPerson
                ? hit.id
                : 0;
       if (s.person_id == 0) s.person_id = id;
     }
-    const bool tracking = f.state == "fixation" || pursuing(f.state);
     if (geometry && tracking && f.target_visible && id != 0) {
       // The ray through the matched pixel of the left eye.
       const Eigen::Vector3d ray_camera(f.left_error_px.x() / f.fx_px, f.left_error_px.y() / f.fy_px, 1.0);
@@ -114,10 +127,12 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
             ++s.off_target_frames;
           } else {
             s.max_on_target_error_px = std::max(s.max_on_target_error_px, e);
+            on_target_errors.push_back(e);
             if (f.position_valid && truth.depth_m >= 3.0 && truth.depth_m <= 8.0) {
               ++s.depth_frames;
               const double d = std::fabs(f.depth_m - truth.depth_m) / truth.depth_m;
               s.max_depth_error = std::max(s.max_depth_error, d);
+              depth_errors.push_back(d);
               depth_sum += d;
             }
           }
@@ -129,6 +144,13 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
   }
   if (measured_n > 0) s.mean_measured_error_px = measured_sum / static_cast<double>(measured_n);
   if (s.depth_frames > 0) s.mean_depth_error = depth_sum / static_cast<double>(s.depth_frames);
+  s.p95_depth_error = percentile(depth_errors, 0.95);
+  if (!on_target_errors.empty()) {
+    double sum = 0;
+    for (double e : on_target_errors) sum += e;
+    s.mean_on_target_error_px = sum / static_cast<double>(on_target_errors.size());
+  }
+  s.p95_on_target_error_px = percentile(on_target_errors, 0.95);
   const double start = log.first_intrusion_s >= 0 ? log.first_intrusion_s : s.first_cue_s;
   if (s.fixated_s >= 0 && start >= 0) s.fixation_delay_s = s.fixated_s - start;
   if (world != nullptr && s.person_id != 0) {
@@ -157,13 +179,16 @@ std::string format_summary(const GazeSummary& s, const GazeLog& log) {
     out << "truth_frames: " << s.truth_frames << " (visible pursuit frames whose match was checked)\n";
     out << "off_target_frames: " << s.off_target_frames << " (the matched pixel's ray misses person " << s.person_id
         << ")\n";
-    out << "max_on_target_error_px: " << fixed(s.max_on_target_error_px, 2) << "\n";
+    out << "max_on_target_error_px: " << fixed(s.max_on_target_error_px, 2) << " (mean "
+        << fixed(s.mean_on_target_error_px, 2) << ", p95 " << fixed(s.p95_on_target_error_px, 2) << ")\n";
+    out << "p95_on_target_error_px: " << fixed(s.p95_on_target_error_px, 2) << "\n";
     out << "depth_frames: " << s.depth_frames << " (true depth 3-8 m)\n";
     out << "max_depth_error: " << fixed(100.0 * s.max_depth_error, 2) << " % (mean "
-        << fixed(100.0 * s.mean_depth_error, 2) << " %)\n";
+        << fixed(100.0 * s.mean_depth_error, 2) << " %, p95 " << fixed(100.0 * s.p95_depth_error, 2) << " %)\n";
   } else {
     out << "note: no --world given: no ground truth (true error and depth error not computed)\n";
   }
+  out << "losses: " << s.losses << " (pursuit or vergence back to waiting)\n";
   out << "cross_check_flags: " << s.cross_check_flags << "\n";
   out << "final_state: " << s.final_state << "\n";
   out << "transitions: " << s.transitions << "\n";

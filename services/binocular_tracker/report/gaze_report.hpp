@@ -83,9 +83,13 @@ struct GazeSummary {
   size_t truth_frames = 0;          ///< visible pursuit frames whose match was checked
   size_t off_target_frames = 0;     ///< of those, the match was not on the target person
   double max_on_target_error_px = 0;  ///< worst measured error of the on-target frames
+  double mean_on_target_error_px = 0;
+  double p95_on_target_error_px = 0;  ///< 95th percentile
+  size_t losses = 0;                  ///< Pursuit/Vergence → Waiting (the target lost)
   size_t depth_frames = 0;          ///< on-target, with a depth and the true depth in [3, 8] m
   double max_depth_error = 0;       ///< relative
   double mean_depth_error = 0;
+  double p95_depth_error = 0;
   size_t transitions = 0;
   size_t cross_check_flags = 0;
   std::string final_state;

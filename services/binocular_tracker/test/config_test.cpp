@@ -44,6 +44,12 @@ TEST(GazeConfig, ProtoDefaultsAreTheCoreDefaults) {
   EXPECT_EQ(s.gaze.fixation.template_px, d.gaze.fixation.template_px);
   EXPECT_EQ(s.gaze.fixation.search_radius_px, d.gaze.fixation.search_radius_px);
   EXPECT_EQ(s.gaze.fixation.min_score, d.gaze.fixation.min_score);
+  EXPECT_EQ(s.gaze.fixation.acquire_change_grey, d.gaze.fixation.acquire_change_grey);
+  EXPECT_EQ(s.gaze.fixation.acquire_window_px, d.gaze.fixation.acquire_window_px);
+  EXPECT_EQ(s.gaze.fixation.acquire_min_moved_px, d.gaze.fixation.acquire_min_moved_px);
+  EXPECT_EQ(s.gaze.fixation.max_template_width_px, d.gaze.fixation.max_template_width_px);
+  EXPECT_EQ(t.target_width_m, t0.target_width_m);
+  EXPECT_EQ(t.flow_check_px_s, t0.flow_check_px_s);
   EXPECT_EQ(s.gaze.target_motion.fovea_px, d.gaze.target_motion.fovea_px);
   const PursuitParams &p = s.gaze.pursuit, &p0 = d.gaze.pursuit;
   EXPECT_EQ(p.kalman.jerk_psd, p0.kalman.jerk_psd);
@@ -113,6 +119,8 @@ TEST(GazeConfig, ConsistencyErrorsNameFileLineAndField) {
   EXPECT_NE(e.find("state.vergence_exit_disparity_px"), std::string::npos) << e;
   e = check_error("fixation { min_score: 0.95 }\n");
   EXPECT_NE(e.find("fixation.template_refresh_score"), std::string::npos) << e;
+  e = check_error("fixation { template_px: 48 max_template_width_px: 40 }\n");
+  EXPECT_NE(e.find("fixation.max_template_width_px"), std::string::npos) << e;
   e = check_error("lens { aperture_min_f: 8 aperture_max_f: 4 }\n");
   EXPECT_NE(e.find("lens.aperture_min_f"), std::string::npos) << e;
   // Three rows at one zoom cannot determine a cubic in (focus, zoom).
