@@ -125,13 +125,15 @@ int run_gaze(const GazeOptions& o) {
                       o.status_topic + " (deploy/surveillance/launch.pbtxt does)");
   }
   std::unique_ptr<world::World> world;
+  uint32_t intruder = 0;
   if (!o.world.empty()) {
     config::WorldConfig world_cfg;
     config::LoadedConfig loaded;
     config::load(o.world, {}, &world_cfg, &loaded);
     world = std::make_unique<world::World>(world_cfg);
+    intruder = world_cfg.target_id();
   }
-  const gr::GazeSummary s = gr::summarize(log, world.get());
+  const gr::GazeSummary s = gr::summarize(log, world.get(), intruder);
   std::cout << gr::format_summary(s, log);
   size_t without_head = 0;
   for (const auto& f : log.frames) without_head += f.head_known && f.cameras_known ? 0 : 1;
@@ -159,7 +161,8 @@ std::function<int()> add_report_gaze(CLI::App& report) {
                    "Picture (PNG): ground track against the truth, fixation error, depth and state over time");
   gaze->add_option("--world", o->world,
                    "World config (text WorldConfig) the run was rendered from, e.g. deploy/surveillance/world.pbtxt: "
-                   "scores the fixation error and the depth against the truth");
+                   "scores the fixation error and the depth against the truth (on its target_id; without one, on "
+                   "the person under the first match)");
   gaze->add_option("--status-topic", o->status_topic, "GazeStatus topic in the recording");
   gaze->add_option("--head-topic", o->head_topic, "HeadState topic in the recording");
   gaze->add_option("--camera-info-topic", o->left_info_topic, "The left eye's CameraInfo topic");

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -164,6 +165,7 @@ TEST(Statistics, PercentileIsTheNearestRank) {
   for (int i = 1; i <= 100; ++i) v.push_back(i);
   EXPECT_EQ(percentile(v, 0.95), 95.0);  // rank 0.95 × 99 = 94.05 → the 95th value
   EXPECT_EQ(percentile(v, 7.0), 100.0);  // clamped
+  EXPECT_EQ(percentile(v, std::nan("")), 0.0);
 }
 
 }  // namespace

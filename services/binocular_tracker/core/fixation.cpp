@@ -20,12 +20,14 @@ void require(bool ok, const char* field, const char* rule) {
   if (!ok) throw usage_error(std::string("FixationParams.") + field + ": " + rule);
 }
 
-/// acquire_moving_target: Gaussian σ [px] of the smoothing before the difference; the
-/// background shift searched ± kShiftSteps × kShiftStepPx around the head's prediction
-/// (measured: the prediction 0.3 px off while the head settles).
+/// acquire_moving_target: Gaussian σ [px] of the smoothing before the difference (chosen: 2 px,
+/// the plaza's paving stones are 3-5 px); the background shift searched ± kShiftSteps ×
+/// kShiftStepPx around the head's prediction (measured: the prediction 0.3 px off while the
+/// head settles; a quarter px is below what the smoothed difference resolves).
 constexpr double kAcquireBlurSigma = 2.0;
 constexpr int kShiftSteps = 8;
-/// Background kept on each side of the target in the acquired template [px].
+/// A target narrower than max_template_width_px less this on each side gets the template
+/// centred on it (room for a little background beside each edge) [px].
 constexpr int kEdgeMarginPx = 4;
 /// template_width: the widths tried, and the horizontal structure a template needs relative
 /// to its vertical. Chosen: 16 px; 0.25 (a textured patch has about 1, the inside of the
@@ -105,6 +107,10 @@ TargetAcquisition acquire_moving_target(const cv::Mat& previous, const cv::Mat& 
       out.status = s;
       return out;
     }
+  }
+  if (previous.type() != CV_8UC1 || current.type() != CV_8UC1) {  // grey levels: the threshold's unit
+    out.status = Status::kDegenerate;
+    return out;
   }
   if (!std::isfinite(join_gap_px) || !predicted_shift_px.allFinite()) {
     out.status = Status::kNonFinite;

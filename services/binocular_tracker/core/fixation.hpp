@@ -74,13 +74,13 @@ void validate(const FixationParams& p);
                                  const FixationParams& params);
 
 struct TargetAcquisition {
-  /// kOk; errors of check_image; kSizeMismatch (the two images differ in size or are smaller
-  /// than the band); kNonFinite (a NaN shift or gap); kDegenerate (fewer than acquire_min_moved_px
-  /// pixels moved: nothing to acquire).
+  /// kOk; errors of check_image; kDegenerate for images that are not 8-bit grey, or when
+  /// fewer than acquire_min_moved_px pixels moved (nothing to acquire); kSizeMismatch (the two
+  /// images differ in size); kNonFinite (a NaN shift or gap).
   Status status = Status::kDegenerate;
   double offset_x_px = 0.0;  ///< the template's column − the image centre's [px]
   double width_px = 0.0;     ///< of the chosen group of moved columns [px]
-  int moved_px = 0;          ///< moved pixels in the band's moved columns
+  int moved_px = 0;          ///< moved pixels in the band's moved columns (all groups)
   Eigen::Vector2d background_shift_px = Eigen::Vector2d::Zero();  ///< refined, previous → current [px]
 };
 

@@ -258,9 +258,9 @@ bool GazeTracker::measure_flow(const EyeIntrinsics& lk, const EyeIntrinsics& rk,
   }
   // The flow checked against the correlation (flow_check_px_s). Where an eye's flow has no
   // estimate, its q'_ncc stands for it. Vertically, per eye: a flow that differs from q'_ncc
-  // by more than the check is replaced by it. Horizontally, on the two eyes' mean only: both
-  // flows are shifted by the difference of the means, so that what the vergence and the
-  // depth read, the difference between the eyes' flows, stays the flow's.
+  // by more than the check is replaced by it. Horizontally, on the two quantities the head
+  // reads: the flow disparity (the vergence) and the eyes' mean (the pan); each that differs
+  // from the correlation's by more than the check is replaced by it, the other kept.
   for (std::size_t k = 0; k < 2; ++k) {
     if (ncc_valid[k] && !m[k].velocity_valid) {
       m[k].velocity_valid = true;
@@ -457,7 +457,7 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     lg = grey(frame.left);
     rg = grey(frame.right);
     ++visual_frames_;
-    history_.push_back({frame.stamp_ns, lg, rg, frame.head, false, {}, {}});
+    history_.push_back({frame.stamp_ns, lg, rg, frame.head});
     if (history_.size() > 3) history_.erase(history_.begin());
     if (template_.empty()) {
       // After a gross saccade: the target is what moves near where the saccade looked
@@ -465,6 +465,9 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
       left_error_ = right_error_ = Eigen::Vector2d::Zero();
       if (history_.size() < 2) return;
       const EyeFrame& previous = history_[history_.size() - 2];
+      // Not across an aperture step: the brightness change would read as motion everywhere.
+      const bool same_exposure = std::fabs(previous.head.lens.aperture_f_number - frame.head.lens.aperture_f_number) <=
+                                 setup_.tracker.aperture_reached_tolerance;
       const kinematics::EyePoses poses = kinematics::eye_poses(setup_.geometry, q);
       const Eigen::Vector3d eyes =
           0.5 * (poses.T_world_left_camera.translation() + poses.T_world_right_camera.translation());
@@ -474,8 +477,11 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
       const ImageVelocity p = head_induced_image_velocity(setup_.geometry, q, joint_rates(frame.head), Eye::kLeft,
                                                           Eigen::Vector2d::Zero(), range, frame.left_camera.fx_px);
       const Eigen::Vector2d shift = p.status == Status::kOk ? Eigen::Vector2d(p.px_s * dt) : Eigen::Vector2d::Zero();
-      const TargetAcquisition acq = acquire_moving_target(
-          previous.left, lg, shift, 2.0 * frame.left_camera.fx_px * setup_.tracker.target_width_m / range, fp);
+      TargetAcquisition acq;
+      if (same_exposure) {
+        acq = acquire_moving_target(previous.left, lg, shift,
+                                    2.0 * frame.left_camera.fx_px * setup_.tracker.target_width_m / range, fp);
+      }
       Eigen::Vector2d at(acq.status == Status::kOk ? acq.offset_x_px : 0.0, 0.0);
       cv::Mat t = fovea_template(lg, fp, at, template_width(lg, at, fp));
       if (t.empty()) {  // too near the image's edge: where the saccade looked
@@ -501,16 +507,16 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
       VergenceAngles rays;
       const double exl = ml.error_px.x() + principal_shift(frame.left, frame.left_camera).x();
       const double exr = mr.error_px.x() + principal_shift(frame.right, frame.right_camera).x();
-      const double disparity =
-          target_vergence({q.vergence_left_rad, q.vergence_right_rad}, exl, exr, f, &rays) == Status::kOk
-              ? f * (rays.left_rad + rays.right_rad)
-              : ml.error_px.x() - mr.error_px.x();
+      const bool rays_ok =
+          target_vergence({q.vergence_left_rad, q.vergence_right_rad}, exl, exr, f, &rays) == Status::kOk;
+      if (!rays_ok) have_disparity_ = false;  // nothing to compare with: the jump check restarts
+      const double disparity = rays_ok ? f * (rays.left_rad + rays.right_rad) : 0.0;
       errors_valid_ =
           std::fabs(ml.error_px.y() - mr.error_px.y()) <= setup_.tracker.max_vertical_disparity_px &&
           (!have_disparity_ ||
            std::fabs(disparity - last_disparity_px_) <= setup_.tracker.max_disparity_jump_px);
       if (errors_valid_) {
-        have_disparity_ = true;
+        have_disparity_ = rays_ok;
         last_disparity_px_ = disparity;
       } else {
         ++counters_.inconsistent_matches;

@@ -107,10 +107,10 @@ struct GazeTrackerParams {
   double max_disparity_jump_px = 4.0;
   /// Check of the flow against the correlation: the target's own image velocity is also
   /// q'_ncc = ė − p (the NCC error's rate over the same three frames, less the head-induced
-  /// motion p). Where an eye's flow differs from its q'_ncc by more than this [px/s] on an
-  /// axis, the fovea holds more than the target (background beside a narrow walker: the
-  /// flow reads the mixture) and q'_ncc is given to that eye's filter on that axis (per axis:
-  /// a wrong vertical flow must not replace a good horizontal one, which the vergence reads).
+  /// motion p). A flow further than this [px/s] from it means the fovea holds more than the
+  /// target (background beside a narrow walker: the flow reads the mixture): vertically per
+  /// eye, and horizontally on the flow disparity (what the vergence follows) and on the two
+  /// eyes' mean (what the pan follows), the flow's value is replaced by the correlation's.
   /// Where the flow has no estimate, q'_ncc is used. Measured: the flow read −12 px/s while
   /// the walker drifted down at +70 px/s, and the head tilted away from it until it was lost.
   /// Chosen: 40 px/s (the NCC rate's own noise is about 12 px/s: 1 px over 2 frames). > 0.
@@ -199,7 +199,7 @@ struct GazeStatus {
   Eigen::Vector2d right_error_px = Eigen::Vector2d::Zero();
   double left_score = 0.0;        ///< NCC scores
   double right_score = 0.0;
-  bool flow_valid = false;        ///< q' measured in both eyes this frame
+  bool flow_valid = false;        ///< q' measured in both eyes this frame (flow, or the correlation's rate)
   /// q' = q − p of this frame's flow (pursuit.hpp) [px/s], 0 where not measured.
   Eigen::Vector2d left_flow_px_s = Eigen::Vector2d::Zero();
   Eigen::Vector2d right_flow_px_s = Eigen::Vector2d::Zero();
@@ -242,9 +242,9 @@ struct GazeTrackerCounters {
   uint64_t template_refreshes = 0;
   uint64_t inconsistent_matches = 0;  ///< NCC matches rejected by the stereo consistency check
   uint64_t exposure_changes = 0;      ///< flow measurements skipped across an aperture change
-  uint64_t flow_overruled = 0;        ///< per eye, flows replaced (on an axis) by the correlation's rate
+  uint64_t flow_overruled = 0;        ///< flow measurements with a part replaced by the correlation's rate
   uint64_t acquired_by_motion = 0;    ///< gross saccades whose template was cut where the target moved
-  uint64_t acquired_at_centre = 0;    ///< ... cut at the centre (nothing moved near it)
+  uint64_t acquired_at_centre = 0;    ///< ... cut at the centre (nothing moved, or the target was there)
 };
 
 class GazeTracker {

@@ -59,7 +59,7 @@ viz::PlotOptions panel(std::string title, std::string x_label, std::string y_lab
 
 }  // namespace
 
-GazeSummary summarize(const GazeLog& log, const world::World* world) {
+GazeSummary summarize(const GazeLog& log, const world::World* world, uint32_t intruder_id) {
   GazeSummary s;
   s.frames = log.frames.size();
   s.truth = world != nullptr;
@@ -77,18 +77,20 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
       ++s.transitions;
       if (f.previous_state == "waiting" && f.state == "saccade" && s.first_cue_s < 0) s.first_cue_s = t;
       if (f.previous_state == "fixation" && pursuing(f.state) && s.fixated_s < 0) s.fixated_s = t;
-      if (pursuing(f.previous_state) && f.state == "waiting") ++s.losses;
+      const bool was_tracking = f.previous_state == "fixation" || pursuing(f.previous_state);
+      if (was_tracking && f.state == "waiting") ++s.losses;
+      if (was_tracking && f.state == "saccade") ++s.reacquisitions;
     }
     FrameTruth truth;
     const bool geometry = world != nullptr && f.head_known && f.cameras_known && f.fx_px > 0 && f.fy_px > 0;
     if (f.transitioned && f.previous_state == "saccade" && f.state == "fixation") {
-      id = 0;
-      acquiring = true;
+      id = intruder_id;
+      acquiring = intruder_id == 0;
     }
     const bool tracking = f.state == "fixation" || pursuing(f.state);
-    // The person fixated: the one the first match after the gross saccade is on (the ray
-    // through the matched pixel; the tracker acquires the target beside the centre when the
-    // saccade landed beside it).
+    // Without the world's intruder: the person fixated is the one under the first match after
+    // the gross saccade (the tracker acquires the target beside the centre when the saccade
+    // landed beside it); a first match on no person leaves nobody to be on.
     if (geometry && acquiring && tracking && f.target_visible) {
       acquiring = false;
       const Eigen::Vector3d ray_camera(f.left_error_px.x() / f.fx_px, f.left_error_px.y() / f.fy_px, 1.0);
@@ -98,9 +100,9 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
                    hit.hit && hit.kind == world::Kind::kPerson
                ? hit.id
                : 0;
-      if (s.person_id == 0) s.person_id = id;
     }
-    if (geometry && tracking && f.target_visible && id != 0) {
+    if (s.person_id == 0) s.person_id = id;
+    if (geometry && tracking && f.target_visible && (id != 0 || !acquiring)) {
       // The ray through the matched pixel of the left eye.
       const Eigen::Vector3d ray_camera(f.left_error_px.x() / f.fx_px, f.left_error_px.y() / f.fy_px, 1.0);
       world::RayHit hit;
@@ -109,7 +111,7 @@ GazeSummary summarize(const GazeLog& log, const world::World* world) {
       if (world->ray_cast(f.T_world_left.translation(), f.T_world_left.linear() * ray_camera, 100.0, t, hit) ==
               world::Status::kOk &&
           hit.hit) {
-        truth.on_target = hit.kind == world::Kind::kPerson && hit.id == id;
+        truth.on_target = id != 0 && hit.kind == world::Kind::kPerson && hit.id == id;
         truth.point_m = hit.point_m;
         truth.depth_m = depth_from_baseline(f, hit.point_m);
       }
@@ -180,7 +182,7 @@ std::string format_summary(const GazeSummary& s, const GazeLog& log) {
     out << "off_target_frames: " << s.off_target_frames << " (the matched pixel's ray misses person " << s.person_id
         << ")\n";
     out << "max_on_target_error_px: " << fixed(s.max_on_target_error_px, 2) << " (mean "
-        << fixed(s.mean_on_target_error_px, 2) << ", p95 " << fixed(s.p95_on_target_error_px, 2) << ")\n";
+        << fixed(s.mean_on_target_error_px, 2) << ")\n";
     out << "p95_on_target_error_px: " << fixed(s.p95_on_target_error_px, 2) << "\n";
     out << "depth_frames: " << s.depth_frames << " (true depth 3-8 m)\n";
     out << "max_depth_error: " << fixed(100.0 * s.max_depth_error, 2) << " % (mean "
@@ -188,7 +190,8 @@ std::string format_summary(const GazeSummary& s, const GazeLog& log) {
   } else {
     out << "note: no --world given: no ground truth (true error and depth error not computed)\n";
   }
-  out << "losses: " << s.losses << " (pursuit or vergence back to waiting)\n";
+  out << "losses: " << s.losses << " (fixation, pursuit or vergence back to waiting)\n";
+  out << "reacquisitions: " << s.reacquisitions << " (a new gross saccade while tracking: the cross-check failed)\n";
   out << "cross_check_flags: " << s.cross_check_flags << "\n";
   out << "final_state: " << s.final_state << "\n";
   out << "transitions: " << s.transitions << "\n";

@@ -85,7 +85,8 @@ struct GazeSummary {
   double max_on_target_error_px = 0;  ///< worst measured error of the on-target frames
   double mean_on_target_error_px = 0;
   double p95_on_target_error_px = 0;  ///< 95th percentile
-  size_t losses = 0;                  ///< Pursuit/Vergence → Waiting (the target lost)
+  size_t losses = 0;                  ///< Fixation/Pursuit/Vergence → Waiting (the target lost)
+  size_t reacquisitions = 0;          ///< Fixation/Pursuit/Vergence → Saccade (cross-check failed)
   size_t depth_frames = 0;          ///< on-target, with a depth and the true depth in [3, 8] m
   double max_depth_error = 0;       ///< relative
   double mean_depth_error = 0;
@@ -94,12 +95,15 @@ struct GazeSummary {
   size_t cross_check_flags = 0;
   std::string final_state;
   std::vector<FrameTruth> per_frame;  ///< parallel to GazeLog::frames (empty without a world)
-  uint32_t person_id = 0;             ///< the person the head fixated first (0: none)
+  uint32_t person_id = 0;             ///< the intruder, or the person the head fixated first (0: none)
   std::vector<Eigen::Vector2d> person_path_m;  ///< their ground position at every frame
 };
 
-/// Scores the log; `world` null = no truth. Times in the stamps' own base.
-[[nodiscard]] GazeSummary summarize(const GazeLog& log, const world::World* world);
+/// Scores the log; `world` null = no truth. `intruder_id`: the person the head should be on
+/// (the world config's target_id); 0: the one under the first match after each gross
+/// saccade (a match on anyone else, or a first match on nobody, is off target). Times in the
+/// stamps' own base.
+[[nodiscard]] GazeSummary summarize(const GazeLog& log, const world::World* world, uint32_t intruder_id = 0);
 
 /// The printed summary: first line "result: fixated" or "result: not fixated", then the
 /// numbers (`fixated_s:`, `fixation_delay_s:`, `max_true_error_px:`, `max_depth_error:` ...)

@@ -140,6 +140,9 @@ TEST(Fixation, AcquisitionTakesTheMoverNearestTheCentreAndNothingWhenNothingMove
   EXPECT_EQ(acquire_moving_target(settling_view(0.0, {{36.0, 56.0}}), settling_view(-3.2, {{32.8, 56.0}}), {-3.0, 0.0}, 112.0, p).status,
             Status::kDegenerate);
   EXPECT_EQ(acquire_moving_target(cv::Mat(), settling_view(0.0, {}), {0, 0}, 100.0, p).status, Status::kEmptyInput);
+  cv::Mat colour;
+  cv::cvtColor(settling_view(0.0, {}), colour, cv::COLOR_GRAY2BGR);
+  EXPECT_EQ(acquire_moving_target(colour, colour, {0, 0}, 100.0, p).status, Status::kDegenerate);
   EXPECT_EQ(acquire_moving_target(settling_view(0.0, {}), cv::Mat(10, 10, CV_8U, cv::Scalar(1)), {0, 0}, 100.0, p).status,
             Status::kSizeMismatch);
   EXPECT_EQ(acquire_moving_target(settling_view(0.0, {}), settling_view(0.0, {}), {0, 0}, std::nan(""), p).status,
