@@ -101,12 +101,9 @@ TargetAcquisition acquire_moving_target(const cv::Mat& previous, const cv::Mat& 
                                         const Eigen::Vector2d& predicted_shift_px, double join_gap_px,
                                         const FixationParams& params) {
   TargetAcquisition out;
-  for (const cv::Mat* m : {&previous, &current}) {
-    const Status s = check_image(*m);
-    if (s != Status::kOk) {
-      out.status = s;
-      return out;
-    }
+  if (const Status s = check_images(previous, current); s != Status::kOk) {
+    out.status = s;
+    return out;
   }
   if (previous.type() != CV_8UC1 || current.type() != CV_8UC1) {  // grey levels: the threshold's unit
     out.status = Status::kDegenerate;
@@ -220,12 +217,9 @@ FixationMeasurement measure_fixation(const cv::Mat& image, const cv::Mat& target
                                      const Eigen::Vector2d& predicted_error_px,
                                      const FixationParams& params) {
   FixationMeasurement out;
-  for (const cv::Mat* m : {&image, &target_template}) {
-    const Status s = check_image(*m);
-    if (s != Status::kOk) {
-      out.status = s;
-      return out;
-    }
+  if (const Status s = check_images(image, target_template); s != Status::kOk) {
+    out.status = s;
+    return out;
   }
   if (!predicted_error_px.allFinite()) {
     out.status = Status::kNonFinite;

@@ -11,4 +11,9 @@ Status check_image(const cv::Mat& image) {
   return Status::kOk;
 }
 
+Status check_images(const cv::Mat& a, const cv::Mat& b) {
+  const Status s = check_image(a);
+  return s != Status::kOk ? s : check_image(b);
+}
+
 }  // namespace argus::gaze

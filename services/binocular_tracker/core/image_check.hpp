@@ -14,4 +14,7 @@ namespace argus::gaze {
 /// unsupported depth or channel count.
 [[nodiscard]] Status check_image(const cv::Mat& image);
 
+/// check_image of a pair: the first one's error, else the second's, else kOk.
+[[nodiscard]] Status check_images(const cv::Mat& a, const cv::Mat& b);
+
 }  // namespace argus::gaze

@@ -88,34 +88,30 @@ GazeSummary summarize(const GazeLog& log, const world::World* world, uint32_t in
       acquiring = intruder_id == 0;
     }
     const bool tracking = f.state == "fixation" || pursuing(f.state);
-    // Without the world's intruder: the person fixated is the one under the first match after
-    // the gross saccade (the tracker acquires the target beside the centre when the saccade
-    // landed beside it); a first match on no person leaves nobody to be on.
-    if (geometry && acquiring && tracking && f.target_visible) {
-      acquiring = false;
-      const Eigen::Vector3d ray_camera(f.left_error_px.x() / f.fx_px, f.left_error_px.y() / f.fy_px, 1.0);
-      world::RayHit hit;
-      id = world->ray_cast(f.T_world_left.translation(), f.T_world_left.linear() * ray_camera, 100.0, t, hit) ==
-                       world::Status::kOk &&
-                   hit.hit && hit.kind == world::Kind::kPerson
-               ? hit.id
-               : 0;
-    }
-    if (s.person_id == 0) s.person_id = id;
-    if (geometry && tracking && f.target_visible && (id != 0 || !acquiring)) {
+    if (geometry && tracking && f.target_visible) {
       // The ray through the matched pixel of the left eye.
       const Eigen::Vector3d ray_camera(f.left_error_px.x() / f.fx_px, f.left_error_px.y() / f.fy_px, 1.0);
       world::RayHit hit;
+      const bool hit_something =
+          world->ray_cast(f.T_world_left.translation(), f.T_world_left.linear() * ray_camera, 100.0, t, hit) ==
+              world::Status::kOk &&
+          hit.hit;
+      // Without the world's intruder: the person fixated is the one under the first match
+      // after the gross saccade (the tracker acquires the target beside the centre when the
+      // saccade landed beside it); a first match on no person leaves nobody to be on.
+      if (acquiring) {
+        acquiring = false;
+        id = hit_something && hit.kind == world::Kind::kPerson ? hit.id : 0;
+      }
       truth.known = true;
       truth.person_id = id;
-      if (world->ray_cast(f.T_world_left.translation(), f.T_world_left.linear() * ray_camera, 100.0, t, hit) ==
-              world::Status::kOk &&
-          hit.hit) {
+      if (hit_something) {
         truth.on_target = id != 0 && hit.kind == world::Kind::kPerson && hit.id == id;
         truth.point_m = hit.point_m;
         truth.depth_m = depth_from_baseline(f, hit.point_m);
       }
     }
+    if (s.person_id == 0) s.person_id = id;
     if (pursuing(f.state) && f.frame_ok) {
       ++s.pursuit_frames;
       if (f.target_visible) {
