@@ -148,7 +148,7 @@ Launcher::Launcher(LaunchPlan plan, LauncherOptions options)
 
 int Launcher::run(app::ShutdownSignal& shutdown) {
   run_dir_ = make_run_dir(plan_);
-  OutputMux mux(options_.colour);
+  OutputMux mux(options_.colour, options_.echo);
   const int launch_log = ::open((fs::path(run_dir_) / "launch.log").c_str(),
                                 O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   auto say = [&](const std::string& line) {

@@ -17,6 +17,9 @@ namespace argus::launch {
 struct LauncherOptions {
   bool colour = false;   ///< ANSI colours on the output prefixes
   bool status_line = false;  ///< a live status line while waiting (terminals)
+  /// false: the processes' and the launcher's lines go only into the run folder's logs, not to
+  /// stdout (`argus experiment` runs many scenarios and prints one line per run).
+  bool echo = true;
 };
 
 class Launcher {

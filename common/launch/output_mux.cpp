@@ -22,7 +22,7 @@ void write_all(int fd, const std::string& s) {
 constexpr int kColours[] = {36, 33, 35, 32, 34, 96, 93, 95, 92, 94};
 }  // namespace
 
-OutputMux::OutputMux(bool colour) : colour_(colour) { thread_ = std::thread([this] { run(); }); }
+OutputMux::OutputMux(bool colour, bool echo) : colour_(colour), echo_(echo) { thread_ = std::thread([this] { run(); }); }
 
 OutputMux::~OutputMux() {
   {
@@ -49,13 +49,13 @@ void OutputMux::emit(const Stream& s, const std::string& line) {
   } else {
     out = s.name + " | " + line + "\n";
   }
-  write_all(STDOUT_FILENO, out);
+  if (echo_) write_all(STDOUT_FILENO, out);
   if (s.log_fd >= 0) write_all(s.log_fd, line + "\n");
 }
 
 void OutputMux::say(const std::string& line) {
   std::lock_guard<std::mutex> lock(mutex_);
-  write_all(STDOUT_FILENO, (colour_ ? "\033[1m[launch]\033[0m " : "[launch] ") + line + "\n");
+  if (echo_) write_all(STDOUT_FILENO, (colour_ ? "\033[1m[launch]\033[0m " : "[launch] ") + line + "\n");
 }
 
 void OutputMux::drain(int ms) {

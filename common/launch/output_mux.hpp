@@ -11,8 +11,9 @@ namespace argus::launch {
 
 class OutputMux {
  public:
-  /// `colour`: ANSI colours for the prefixes (when stdout is a terminal).
-  explicit OutputMux(bool colour);
+  /// `colour`: ANSI colours for the prefixes (when stdout is a terminal). `echo` false: nothing
+  /// goes to the terminal, the lines only into the log files (a tool that runs many scenarios).
+  explicit OutputMux(bool colour, bool echo = true);
   ~OutputMux();
   OutputMux(const OutputMux&) = delete;
   OutputMux& operator=(const OutputMux&) = delete;
@@ -37,6 +38,7 @@ class OutputMux {
   void emit(const Stream& s, const std::string& line);
 
   bool colour_;
+  bool echo_;
   int next_colour_ = 0;
   std::mutex mutex_;
   std::vector<Stream> streams_;  // guarded by mutex_

@@ -6,6 +6,7 @@
 //   argus kinematics tolerance --head H --plans P   tolerance plans of a stereo head
 //   argus report mission RUN.mcap -o MAP.png  what a recorded UAV mission did, as a picture
 //   argus report gaze RUN.mcap -o GAZE.png    what the binocular head did in a surveillance run
+//   argus experiment gaze --trials 20      the surveillance scenario on worlds made from seeds
 //   argus --help                              every subcommand
 
 #include <iostream>
@@ -36,6 +37,8 @@ int main(int argc, char** argv) {
   commands.emplace_back(kinematics, argus::cli::add_kinematics(*kinematics));
   auto* report = app.add_subcommand("report", "Summaries and pictures of recorded runs: mission, tracks, gaze");
   commands.emplace_back(report, argus::cli::add_report(*report));
+  auto* experiment = app.add_subcommand("experiment", "Run a scenario on generated worlds and tabulate: gaze");
+  commands.emplace_back(experiment, argus::cli::add_experiment(*experiment));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

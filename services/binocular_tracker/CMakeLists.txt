@@ -58,6 +58,21 @@ target_include_directories(gaze_report PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gaze_report PUBLIC argus_world argus_viz argus_core Eigen3::Eigen ${OpenCV_LIBS})
 argus_warnings(gaze_report)
 
+# A recording read into the report's GazeLog (the MCAP reader and the CDR decoding, no DDS).
+add_library(gaze_recording STATIC report/gaze_recording.cpp)
+target_include_directories(gaze_recording PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_recording PUBLIC gaze_report gaze_wire argus_record argus_convert argus_msgs)
+argus_warnings(gaze_recording)
+
+# `argus experiment gaze`: plaza worlds made from seeds, the table and the sheet. Pure.
+add_library(gaze_experiment STATIC experiment/gaze_trials.cpp)
+target_include_directories(gaze_experiment PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_experiment PUBLIC gaze_report gaze_closed_loop argus_config)
+argus_warnings(gaze_experiment)
+if(ARGUS_BUILD_TESTS)
+  add_subdirectory(experiment/test)
+endif()
+
 # The DDS node and argus-gaze.
 add_library(gaze_node STATIC node.cpp)
 target_include_directories(gaze_node PUBLIC ${CMAKE_SOURCE_DIR})
