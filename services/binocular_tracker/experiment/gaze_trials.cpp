@@ -20,18 +20,20 @@ using format::fixed;
 // definition, so a seed gives the same draws with every compiler and standard library.
 class Draws {
  public:
-  explicit Draws(uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E5ull) {}
-  uint64_t next() {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  // The seed goes through the mixer first: a stream started at seed·γ would make seed s + 1's
+  // draws seed s's shifted by one (γ is the stream's own step).
+  explicit Draws(uint64_t seed) : state_(mix(seed ^ 0x632BE59BD9B4E5ull)) {}
+  uint64_t next() { return mix(state_ += 0x9E3779B97F4A7C15ull); }
   double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
   uint32_t below(uint32_t n) { return n == 0 ? 0 : static_cast<uint32_t>(next() % n); }
   bool chance(double p) { return uniform(0.0, 1.0) < p; }
 
  private:
+  static uint64_t mix(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
   uint64_t state_;
 };
 
@@ -99,7 +101,8 @@ Walk intruder_walk(Draws& d, const TrialRanges& r, Approach side, double speed, 
   }
   out_dir = rotated(out_dir, deg(d.uniform(-35.0, 35.0)));
   const double room = run_inside(entry, out_dir, r.walk_min_m, r.walk_max_m);
-  const double lead = std::min(speed * entry_s, room);
+  // At least 1.2 m out: a shorter first leg would let the rounded turn start before the edge.
+  const double lead = std::min(std::max(speed * entry_s, 1.2), room);
   Walk w;
   w.entry_s = lead / speed;
   const Eigen::Vector2d start = entry + lead * out_dir;

@@ -37,7 +37,7 @@ struct TrialRanges {
   Eigen::Vector2d walk_max_m{17.0, 12.0};
   double duration_s = 9.0;                  ///< simulated time of a run
   double min_speed_mps = 0.5, max_speed_mps = 2.0;
-  double min_entry_s = 0.6, max_entry_s = 2.5;  ///< when the intruder enters the area
+  double min_entry_s = 0.6, max_entry_s = 2.5;  ///< when the intruder enters the area (it starts >= 1.2 m out)
   double min_depth_m = 3.5, max_depth_m = 7.5;  ///< its point inside the area, from the head
   uint32_t max_others = 6;
   double pillar_probability = 0.3;

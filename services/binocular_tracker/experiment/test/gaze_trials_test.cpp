@@ -36,18 +36,23 @@ TEST(GazeTrials, ASeedGivesOneWorldAndOtherSeedsOthers) {
   std::set<std::string> worlds;
   for (uint64_t seed = 1; seed <= 50; ++seed) worlds.insert(make_trial(plaza_base(), r, seed).world.SerializeAsString());
   EXPECT_EQ(worlds.size(), 50u);
+  // Neighbouring seeds draw independently: no stream is another's shifted by one.
+  for (uint64_t seed = 1; seed < 50; ++seed) {
+    EXPECT_NE(make_trial(plaza_base(), r, seed).speed_mps, make_trial(plaza_base(), r, seed + 1).speed_mps);
+  }
 }
 
 TEST(GazeTrials, TheIntruderEntersTheAreaAtTheTimeDrawnAndTheOthersStayOut) {
   const TrialRanges r;
   std::set<Approach> approaches;
-  uint32_t max_others = 0, pillars = 0, seconds = 0, lights = 0;
+  uint32_t max_others = 0, pillars = 0, seconds = 0, lights = 0, first_ten_pillars = 0;
   for (uint64_t seed = 1; seed <= 200; ++seed) {
     const TrialSpec t = make_trial(plaza_base(), r, seed);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + describe(t));
     approaches.insert(t.approach);
     max_others = std::max(max_others, t.others);
     pillars += t.pillars;
+    if (seed <= 10) first_ten_pillars += t.pillars;
     seconds += t.second_intruder;
     lights += t.brightness_change_s >= 0;
     EXPECT_GE(t.speed_mps, r.min_speed_mps);
@@ -84,6 +89,7 @@ TEST(GazeTrials, TheIntruderEntersTheAreaAtTheTimeDrawnAndTheOthersStayOut) {
   // About 30 % each (60 of 200): drawn, and not always.
   EXPECT_GT(pillars, 30u);
   EXPECT_LT(pillars, 90u);
+  EXPECT_LT(first_ten_pillars, 7u) << "seeds 1-10 are a sample like any other";
   EXPECT_GT(seconds, 30u);
   EXPECT_GT(lights, 30u);
 }
