@@ -138,6 +138,7 @@ ge::TrialResult run_trial(const ExperimentOptions& o, const ge::TrialSpec& spec,
   r.summary = gaze::report::summarize(log, &world, spec.world.target_id());
   r.first_intrusion_s = log.first_intrusion_s;
   r.state_share = ge::state_shares(log);
+  r.first_saccade_s = ge::first_saccade_duration_s(log);
   r.ran = true;
   picture = gaze::report::draw_report(log, r.summary);
   viz::write_png((dir / "gaze.png").string(), picture);
@@ -181,6 +182,7 @@ int run_experiment(ExperimentOptions o) {
       const auto& s = r.summary;
       const ge::TrialVerdict v = ge::judge(r);
       std::cout << (s.fixation_delay_s >= 0 ? "fixated +" + fixed(s.fixation_delay_s, 2) + " s" : "not fixated")
+                << (r.first_saccade_s >= 0 ? " (saccade " + fixed(r.first_saccade_s, 2) + " s)" : "")
                 << ", error p95 " << fixed(s.p95_on_target_error_px, 2) << " max " << fixed(s.max_on_target_error_px, 2)
                 << " px, off target " << s.off_target_frames << "/" << s.truth_frames << ", losses " << s.losses
                 << ", depth p95 " << fixed(100.0 * s.p95_depth_error, 2) << " % -> " << (v.fixated_in_time ? "F" : "-")

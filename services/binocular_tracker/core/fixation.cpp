@@ -105,7 +105,9 @@ TargetAcquisition acquire_moving_target(const cv::Mat& previous, const cv::Mat& 
     out.status = s;
     return out;
   }
-  if (previous.type() != CV_8UC1 || current.type() != CV_8UC1) {  // grey levels: the threshold's unit
+  // Grey levels 0-255 (the threshold's unit), 8-bit or float (the tracker's own grey images,
+  // vision::to_gray_f32), both of one type.
+  if ((current.type() != CV_8UC1 && current.type() != CV_32FC1) || previous.type() != current.type()) {
     out.status = Status::kDegenerate;
     return out;
   }

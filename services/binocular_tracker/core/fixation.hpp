@@ -74,9 +74,9 @@ void validate(const FixationParams& p);
                                  const FixationParams& params);
 
 struct TargetAcquisition {
-  /// kOk; errors of check_image; kDegenerate for images that are not 8-bit grey, or when
-  /// fewer than acquire_min_moved_px pixels moved (nothing to acquire); kSizeMismatch (the two
-  /// images differ in size); kNonFinite (a NaN shift or gap).
+  /// kOk; errors of check_image; kDegenerate for images that are not grey levels 0-255 (8-bit
+  /// or float, both of one type), or when fewer than acquire_min_moved_px pixels moved (nothing
+  /// to acquire); kSizeMismatch (the two images differ in size); kNonFinite (a NaN shift or gap).
   Status status = Status::kDegenerate;
   double offset_x_px = 0.0;  ///< the template's column − the image centre's [px]
   double width_px = 0.0;     ///< of the chosen group of moved columns [px]
@@ -85,7 +85,7 @@ struct TargetAcquisition {
 };
 
 /// `predicted_shift_px`: the background's image motion from `previous` to `current` that the
-/// head's own motion predicts [px] (head_induced_image_velocity × the frame interval).
+/// head's own motion predicts [px] (from the two frames' head poses).
 [[nodiscard]] TargetAcquisition acquire_moving_target(const cv::Mat& previous, const cv::Mat& current,
                                                       const Eigen::Vector2d& predicted_shift_px,
                                                       double join_gap_px, const FixationParams& params);

@@ -465,21 +465,35 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
       left_error_ = right_error_ = Eigen::Vector2d::Zero();
       if (history_.size() < 2) return;
       const EyeFrame& previous = history_[history_.size() - 2];
-      // Not across an aperture step: the brightness change would read as motion everywhere.
-      const bool same_exposure = std::fabs(previous.head.lens.aperture_f_number - frame.head.lens.aperture_f_number) <=
-                                 setup_.tracker.aperture_reached_tolerance;
+      // Across an aperture step the brightness change would read as motion everywhere: the
+      // previous frame is brought to this frame's exposure first, the light through the lens
+      // going as 1/N² (seed 001 §3.1's aperture; the lens holds it through a saccade, but the
+      // climber may take a small step in Fixation). Only small steps: across a larger one the
+      // highlights saturate differently (measured: a 0.81 ratio left the whole band moved).
+      const double n_prev = previous.head.lens.aperture_f_number, n_now = frame.head.lens.aperture_f_number;
+      const double exposure_ratio = n_prev > 0.0 && n_now > 0.0 ? (n_prev / n_now) * (n_prev / n_now) : 0.0;
+      const bool same_exposure = exposure_ratio >= 0.9 && exposure_ratio <= 1.11;
       const kinematics::EyePoses poses = kinematics::eye_poses(setup_.geometry, q);
       const Eigen::Vector3d eyes =
           0.5 * (poses.T_world_left_camera.translation() + poses.T_world_right_camera.translation());
       const double range = have_plan_ ? (plan_.aim_world - eyes).norm() : setup_.gaze.pursuit.fallback_depth_m;
-      // The background's shift between the two frames that the head's motion predicts.
-      const double dt = time::ns_to_s(frame.stamp_ns - previous.stamp_ns);
-      const ImageVelocity p = head_induced_image_velocity(setup_.geometry, q, joint_rates(frame.head), Eye::kLeft,
-                                                          Eigen::Vector2d::Zero(), range, frame.left_camera.fx_px);
-      const Eigen::Vector2d shift = p.status == Status::kOk ? Eigen::Vector2d(p.px_s * dt) : Eigen::Vector2d::Zero();
+      // The background's shift between the two frames, from the two head states: the point
+      // `range` ahead of the left eye now, seen from its pose of the previous frame, lands on
+      // the centre (previous pixel x − shift → x). Not the joint rates times the frame time:
+      // the head accelerates while it takes up the target after a saccade (measured: 10 px per
+      // frame at 1.7 m/s, the rates' estimate several px off, and the whole band then read as
+      // motion and the target was not found).
+      const kinematics::EyePoses earlier = kinematics::eye_poses(setup_.geometry, head_angles(previous.head));
+      const Eigen::Vector3d seen = earlier.T_world_left_camera.inverse() *
+                                   (poses.T_world_left_camera * Eigen::Vector3d(0.0, 0.0, range));
+      const Eigen::Vector2d shift = seen.z() > 1e-6 ? Eigen::Vector2d(-frame.left_camera.fx_px * seen.x() / seen.z(),
+                                                                      -frame.left_camera.fy_px * seen.y() / seen.z())
+                                                    : Eigen::Vector2d::Zero();
       TargetAcquisition acq;
       if (same_exposure) {
-        acq = acquire_moving_target(previous.left, lg, shift,
+        cv::Mat before_exposure = previous.left;
+        if (std::fabs(exposure_ratio - 1.0) > 1e-9) previous.left.convertTo(before_exposure, -1, exposure_ratio);
+        acq = acquire_moving_target(before_exposure, lg, shift,
                                     2.0 * frame.left_camera.fx_px * setup_.tracker.target_width_m / range, fp);
       }
       Eigen::Vector2d at(acq.status == Status::kOk ? acq.offset_x_px : 0.0, 0.0);
@@ -638,6 +652,10 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     const GazeTransition& tr = *gs.transition;
     switch (tr.to) {
       case GazeState::kSaccade: {  // cued, or re-acquire after a failed cross-check
+        // The lens holds its aperture through the saccade: still closing on the climber's last
+        // target when the head settles, it would change the light between the two frames the
+        // target is acquired from (measured: f/2.76 → f/3.06, the whole band read as motion).
+        aperture_target_ = frame.head.lens.aperture_f_number;
         track_id_ = cue_ ? cue_->track_id : 0;
         reset_vision(false);
         const double dt = time::ns_to_s(frame.stamp_ns - cue_->stamp_ns);
@@ -647,6 +665,7 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
         break;
       }
       case GazeState::kMicroSaccade: {
+        aperture_target_ = frame.head.lens.aperture_f_number;  // as for a gross saccade
         // seed 001 §2.4: no vision during the µsaccade; the target predicted across it.
         // The aim: this frame's triangulated point when there is one (it is measured now),
         // else the α-β prediction; the lead from the α-β velocity.
@@ -695,9 +714,11 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
   if (counters_.frames == 1) aperture_target_ = frame.head.lens.aperture_f_number;
   const GazeState now = machine_.state();
   const int every = setup_.tracker.aperture_tracking_every_n_frames;
+  // Not before the target is acquired: the frame a saccade settles on and the next are
+  // differenced (acquire_moving_target), and a step between them changes the light everywhere.
   const bool climb = now == GazeState::kWaiting ||
                      ((now == GazeState::kFixation || now == GazeState::kPursuit || now == GazeState::kVergence) &&
-                      every > 0 && counters_.frames % static_cast<uint64_t>(every) == 0);
+                      !template_.empty() && every > 0 && counters_.frames % static_cast<uint64_t>(every) == 0);
   if (climb && std::fabs(frame.head.lens.aperture_f_number - aperture_target_) <=
                    setup_.tracker.aperture_reached_tolerance) {
     const double fr = setup_.tracker.aperture_roi_fraction;

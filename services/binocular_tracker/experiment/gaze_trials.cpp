@@ -256,6 +256,16 @@ std::map<std::string, double> state_shares(const report::GazeLog& log) {
   return share;
 }
 
+double first_saccade_duration_s(const report::GazeLog& log) {
+  int64_t cued = -1;
+  for (const report::GazeFrame& f : log.frames) {
+    if (!f.transitioned) continue;
+    if (cued < 0 && f.previous_state == "waiting" && f.state == "saccade") cued = f.stamp_ns;
+    if (cued >= 0 && f.previous_state == "saccade" && f.state == "fixation") return 1e-9 * static_cast<double>(f.stamp_ns - cued);
+  }
+  return -1.0;
+}
+
 namespace {
 
 const char* const kStates[] = {"waiting", "saccade", "fixation", "pursuit", "vergence"};
@@ -271,7 +281,7 @@ std::string or_dash(bool known, double v, int digits) { return known ? fixed(v, 
 
 std::string format_table_markdown(const std::vector<TrialResult>& results) {
   std::ostringstream o;
-  o << "| seed | draw | fixation delay s | error mean / p95 / max px | off target | losses | depth p95 / max % "
+  o << "| seed | draw | fixation delay (saccade) s | error mean / p95 / max px | off target | losses | depth p95 / max % "
        "| waiting / saccade / fixation / pursuit / vergence % | targets |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
   size_t fix = 0, pursuit = 0, losses = 0, depth = 0, ran = 0;
@@ -288,7 +298,8 @@ std::string format_table_markdown(const std::vector<TrialResult>& results) {
     pursuit += v.pursuit_ok;
     losses += v.losses_ok;
     depth += v.depth_ok;
-    o << (s.fixation_delay_s >= 0 ? fixed(s.fixation_delay_s, 2) : std::string("not fixated")) << " | "
+    o << (s.fixation_delay_s >= 0 ? fixed(s.fixation_delay_s, 2) : std::string("not fixated"))
+      << (r.first_saccade_s >= 0 ? " (" + fixed(r.first_saccade_s, 2) + ")" : std::string()) << " | "
       << or_dash(s.truth_frames > 0, s.mean_on_target_error_px, 2) << " / "
       << or_dash(s.truth_frames > 0, s.p95_on_target_error_px, 2) << " / "
       << or_dash(s.truth_frames > 0, s.max_on_target_error_px, 2) << " | " << s.off_target_frames << "/"
@@ -316,7 +327,7 @@ std::string format_table_markdown(const std::vector<TrialResult>& results) {
 std::string format_table_csv(const std::vector<TrialResult>& results) {
   std::ostringstream o;
   o << "seed,approach,speed_mps,entry_s,others,pillars,second_intruder,brightness_change_s,brightness_after,ran,"
-       "first_intrusion_s,fixated_s,fixation_delay_s,mean_error_px,p95_error_px,max_error_px,truth_frames,"
+       "first_intrusion_s,first_saccade_s,fixated_s,fixation_delay_s,mean_error_px,p95_error_px,max_error_px,truth_frames,"
        "off_target_frames,losses,reacquisitions,depth_frames,mean_depth_error,p95_depth_error,max_depth_error";
   for (const char* s : kStates) o << ",share_" << s;
   o << ",fixated_in_time,pursuit_ok,losses_ok,depth_ok\n";
@@ -327,7 +338,7 @@ std::string format_table_csv(const std::vector<TrialResult>& results) {
     o << t.seed << "," << to_string(t.approach) << "," << fixed(t.speed_mps, 3) << "," << fixed(t.entry_s, 2) << ","
       << t.others << "," << t.pillars << "," << (t.second_intruder ? 1 : 0) << "," << fixed(t.brightness_change_s, 1)
       << "," << fixed(t.brightness_after, 2) << "," << (r.ran ? 1 : 0) << "," << fixed(r.first_intrusion_s, 3) << ","
-      << fixed(s.fixated_s, 3) << "," << fixed(s.fixation_delay_s, 3) << "," << fixed(s.mean_on_target_error_px, 3)
+      << fixed(r.first_saccade_s, 3) << "," << fixed(s.fixated_s, 3) << "," << fixed(s.fixation_delay_s, 3) << "," << fixed(s.mean_on_target_error_px, 3)
       << "," << fixed(s.p95_on_target_error_px, 3) << "," << fixed(s.max_on_target_error_px, 3) << ","
       << s.truth_frames << "," << s.off_target_frames << "," << s.losses << "," << s.reacquisitions << ","
       << s.depth_frames << "," << fixed(s.mean_depth_error, 5) << "," << fixed(s.p95_depth_error, 5) << ","

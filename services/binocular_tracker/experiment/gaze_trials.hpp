@@ -81,6 +81,9 @@ struct TrialResult {
   std::string failure;            ///< why not (when !ran)
   report::GazeSummary summary;
   double first_intrusion_s = -1;
+  /// The first gross saccade's duration, cue to settled [s] (< 0: none): the part of the
+  /// fixation delay the head's speed sets (the simulated TRICLOPS: 180°/s, 1000°/s²).
+  double first_saccade_s = -1;
   std::map<std::string, double> state_share;  ///< per state, the share of frames (0-1)
 };
 
@@ -95,6 +98,9 @@ struct TrialVerdict {
 
 /// The share of frames in each state of the log ("waiting", "saccade", ...).
 [[nodiscard]] std::map<std::string, double> state_shares(const report::GazeLog& log);
+
+/// From the first waiting → saccade transition to the next saccade → fixation [s]; -1 if none.
+[[nodiscard]] double first_saccade_duration_s(const report::GazeLog& log);
 
 /// The table as Markdown (one row per trial, then the pass rates of the targets) and as CSV.
 [[nodiscard]] std::string format_table_markdown(const std::vector<TrialResult>& results);

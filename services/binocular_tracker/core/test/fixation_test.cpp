@@ -136,6 +136,15 @@ TEST(Fixation, AcquisitionTakesTheMoverNearestTheCentreAndNothingWhenNothingMove
   ASSERT_EQ(two.status, Status::kOk);
   EXPECT_GT(two.offset_x_px, 15.0);
   EXPECT_LT(two.offset_x_px, 55.0);
+  // The tracker's own grey images are float (vision::to_gray_f32, grey levels 0-255): the same.
+  cv::Mat fa, fb;
+  settling_view(0.0, {{-80.0, 30.0}, {30.0, 40.0}}).convertTo(fa, CV_32F);
+  settling_view(-2.0, {{-76.0, 30.0}, {35.0, 40.0}}).convertTo(fb, CV_32F);
+  const TargetAcquisition as_float = acquire_moving_target(fa, fb, {-2.0, 0.0}, 60.0, p);
+  ASSERT_EQ(as_float.status, Status::kOk);
+  EXPECT_NEAR(as_float.offset_x_px, two.offset_x_px, 0.5);
+  EXPECT_EQ(acquire_moving_target(fa, settling_view(0.0, {}), {0, 0}, 60.0, p).status, Status::kDegenerate)
+      << "one float, one 8-bit";
   // The head's motion alone is compensated: nothing to acquire.
   EXPECT_EQ(acquire_moving_target(settling_view(0.0, {{36.0, 56.0}}), settling_view(-3.2, {{32.8, 56.0}}), {-3.0, 0.0}, 112.0, p).status,
             Status::kDegenerate);

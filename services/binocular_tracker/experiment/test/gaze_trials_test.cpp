@@ -164,6 +164,15 @@ TEST(GazeTrials, StateSharesAddUpToOne) {
   EXPECT_DOUBLE_EQ(share.at("waiting"), 0.5);
   EXPECT_DOUBLE_EQ(share.at("pursuit"), 0.25);
   EXPECT_TRUE(state_shares(report::GazeLog{}).empty());
+  EXPECT_EQ(first_saccade_duration_s(log), -1.0);
+  log.frames[2].transitioned = true;  // waiting → saccade at 0.08 s ...
+  log.frames[2].previous_state = "waiting";
+  log.frames[2].stamp_ns = 80'000'000;
+  log.frames[3].transitioned = true;  // ... saccade → fixation at 0.40 s
+  log.frames[3].previous_state = "saccade";
+  log.frames[3].state = "fixation";
+  log.frames[3].stamp_ns = 400'000'000;
+  EXPECT_NEAR(first_saccade_duration_s(log), 0.32, 1e-12);
 }
 
 }  // namespace

@@ -86,6 +86,10 @@ TEST(GazeClosedLoop, PursuitErrorUnderFivePxAndDepthErrorUnderThreePercent) {
   EXPECT_LT(s.max_depth_error, 0.03);  // measured: 0.85 %
   EXPECT_FALSE(any_loss_after(r, 0.0));
   EXPECT_EQ(r.counters.bad_frames, 0u);
+  // The template was cut where the walker moved after the gross saccade (acquire_moving_target
+  // on the tracker's own float grey images), not blindly at the fovea's centre.
+  EXPECT_EQ(r.counters.acquired_by_motion, 1u);
+  EXPECT_EQ(r.counters.acquired_at_centre, 0u);
 }
 
 // Issue 9: "a target that leaves the field of view brings the head back to Waiting". The
