@@ -172,6 +172,7 @@ void GazeTracker::reset_vision(bool keep_filters) {
   errors_valid_ = false;
   visual_frames_ = 0;
   if (!keep_filters) have_disparity_ = false;
+  refused_in_a_row_ = 0;
   if (!keep_filters) {
     template_.release();
     left_error_ = right_error_ = Eigen::Vector2d::Zero();
@@ -525,15 +526,20 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
           target_vergence({q.vergence_left_rad, q.vergence_right_rad}, exl, exr, f, &rays) == Status::kOk;
       if (!rays_ok) have_disparity_ = false;  // nothing to compare with: the jump check restarts
       const double disparity = rays_ok ? f * (rays.left_rad + rays.right_rad) : 0.0;
+      // The jump allowed grows with the frames since the last accepted pair: the reference
+      // ages while matches are refused, and a fixed bound against a stale one refused every
+      // later pair until the target was lost (measured: 13 frames of scores > 0.87 refused).
+      const double allowed = setup_.tracker.max_disparity_jump_px * static_cast<double>(1 + refused_in_a_row_);
       errors_valid_ =
           std::fabs(ml.error_px.y() - mr.error_px.y()) <= setup_.tracker.max_vertical_disparity_px &&
-          (!have_disparity_ ||
-           std::fabs(disparity - last_disparity_px_) <= setup_.tracker.max_disparity_jump_px);
+          (!have_disparity_ || std::fabs(disparity - last_disparity_px_) <= allowed);
       if (errors_valid_) {
         have_disparity_ = rays_ok;
         last_disparity_px_ = disparity;
+        refused_in_a_row_ = 0;
       } else {
         ++counters_.inconsistent_matches;
+        ++refused_in_a_row_;
       }
     }
     if (!errors_valid_) return;

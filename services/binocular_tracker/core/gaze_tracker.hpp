@@ -101,8 +101,9 @@ struct GazeTrackerParams {
   /// (the eyes share the tilt: a point has no vertical disparity near the centre) and the
   /// target's vergence (f times the sum of the two rays' vergence angles, target_vergence: the
   /// image disparity with the eyes' own vergence motion taken out) within
-  /// max_disparity_jump_px of the last accepted one. Chosen: 3 px and 4 px (a walker at 3 m
-  /// approaching at 1.5 m/s changes it by < 1 px per frame). > 0.
+  /// max_disparity_jump_px of the last accepted one, times 1 + the pairs refused since (the
+  /// reference ages). Chosen: 3 px and 4 px (a walker at 3 m approaching at 1.5 m/s changes it
+  /// by < 1 px per frame). > 0.
   double max_vertical_disparity_px = 3.0;
   double max_disparity_jump_px = 4.0;
   /// Check of the flow against the correlation: the target's own image velocity is also
@@ -301,6 +302,7 @@ class GazeTracker {
   bool errors_valid_ = false;
   bool have_disparity_ = false;
   double last_disparity_px_ = 0.0;
+  int refused_in_a_row_ = 0;  ///< stereo pairs refused since the last accepted one
   int64_t last_track_stamp_ns_ = 0;
   double target_z_m_ = 0.0;          ///< height of the last triangulated point [m]
   int visual_frames_ = 0;            ///< frames since the last saccade ended
