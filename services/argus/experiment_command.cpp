@@ -40,6 +40,7 @@ struct ExperimentOptions {
   uint64_t first_seed = 1;
   std::vector<uint64_t> seeds;
   std::optional<uint32_t> domain;
+  std::vector<std::string> process_args;  // --arg PROCESS=ARGUMENT, to every run
 };
 
 // The area, the head and the duration of the deployment the manifest runs (its
@@ -102,6 +103,7 @@ ge::TrialResult run_trial(const ExperimentOptions& o, const ge::TrialSpec& spec,
   launch::LaunchOverrides ov;
   ov.domain = o.domain;
   ov.run_root = dir.string();
+  ov.process_args = o.process_args;
   for (const char* camera : {"camera_plaza", "camera_head"}) {
     ov.process_args.push_back(std::string(camera) + "=--set");
     ov.process_args.push_back(std::string(camera) + "=world_file=" + world_path.string());
@@ -224,6 +226,9 @@ Command add_experiment(CLI::App& app) {
   gaze->add_option("--world", o->world, "Base world (a PLAZA WorldConfig; default world.pbtxt beside the manifest): "
                                         "its plaza and rendering are kept, its people replaced");
   gaze->add_option("-o,--output", o->out, "Folder for the worlds, the runs, table.md, table.csv and sheet.png");
+  gaze->add_option("--arg", o->process_args,
+                   "Append an argument to one process of every run: PROCESS=ARGUMENT (repeatable), e.g. "
+                   "--arg gaze=--set --arg gaze=fixation.position_gain_per_s=15 to try a change on every world");
   gaze->add_option("--domain", o->domain, "DDS domain of the runs (beats the manifest's)")->check(CLI::Range(0, 232));
   gaze->footer(
       "Each seed draws the intruder's approach (west, east, the far side, across the critical area), speed\n"

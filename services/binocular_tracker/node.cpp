@@ -68,7 +68,8 @@ std::string format_summary(const GazeSummary& s) {
   const GazeTrackerCounters& c = s.counters;
   out << "; cues " << c.cues << " (" << c.ignored_cues << " ignored), flow failures " << c.flow_failures
       << ", flows overruled by the correlation " << c.flow_overruled << ", template refreshes " << c.template_refreshes << ", inconsistent matches " << c.inconsistent_matches
-      << ", targets acquired by motion " << c.acquired_by_motion << " (at the centre " << c.acquired_at_centre << ")\n";
+      << ", targets acquired by motion " << c.acquired_by_motion << " (at the centre " << c.acquired_at_centre << ")"
+      << ", handovers to another track of the same person " << c.track_handovers << "\n";
   return out.str();
 }
 
@@ -230,13 +231,18 @@ void GazeNode::cue(int64_t stamp, GazeSummary& s) {
         }
       }
     }
+    std::vector<std::pair<uint32_t, Eigen::Vector2d>> others;
+    for (const msg::Track& t : list->tracks()) {
+      if (t.id() != chosen && t.has_ground()) others.emplace_back(static_cast<uint32_t>(t.id()), Eigen::Vector2d{t.ground_m().x(), t.ground_m().y()});
+    }
     for (const msg::Track& t : list->tracks()) {
       if (t.id() != chosen || !t.has_ground()) continue;
       if (followed == 0 && s.first_cue_s < 0) s.first_cue_s = time::ns_to_s(stamp);
       tracker_.cue({.track_id = static_cast<uint32_t>(t.id()),
                     .stamp_ns = list->header().stamp_ns(),
                     .ground_m = {t.ground_m().x(), t.ground_m().y()},
-                    .ground_velocity_mps = {t.ground_velocity_mps().x(), t.ground_velocity_mps().y()}});
+                    .ground_velocity_mps = {t.ground_velocity_mps().x(), t.ground_velocity_mps().y()},
+                    .others = others});
     }
   }
   tracks_.erase(tracks_.begin(), tracks_.upper_bound(stamp));

@@ -121,7 +121,7 @@ std::optional<gz::IntruderCue> loop_cue(const argus::world::World& w, const gz::
     if ((ground.array() < p.critical_min_m.array()).any() || (ground.array() > p.critical_max_m.array()).any()) {
       return std::nullopt;
     }
-    return gz::IntruderCue{p.target_id, t_ns, ground, m.velocity_mps.head<2>()};
+    return gz::IntruderCue{p.target_id, t_ns, ground, m.velocity_mps.head<2>(), {}};
   }
   return std::nullopt;
 }

@@ -462,7 +462,7 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     if (history_.size() > 3) history_.erase(history_.begin());
     if (template_.empty()) {
       // After a gross saccade: the target is what moves near where the saccade looked
-      // (acquire_moving_target), which takes the settle frame and the next.
+      // (acquire_moving_target), between the settle frame and the next.
       left_error_ = right_error_ = Eigen::Vector2d::Zero();
       if (history_.size() < 2) return;
       const EyeFrame& previous = history_[history_.size() - 2];
@@ -618,7 +618,31 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     }
     // seed 001 §2.1: cross-check with the surveillance tracker's position of the same stamp.
     if (cue_ && cue_->stamp_ns == frame.stamp_ns && cue_->track_id == track_id_) {
-      const CrossCheckResult cc = cross_checker_.check(p_world, cue_->ground_m);
+      CrossCheckResult cc = cross_checker_.check(p_world, cue_->ground_m);
+      if (cc.status == Status::kOk && cc.disagree) {
+        // Another track of this stamp where the head's target is: the same person as another
+        // track of the tracker (measured: the intrusion raised by a track of a walker's upper
+        // body 3.4 m behind them, the head on the walker re-acquiring that empty spot again
+        // and again). The nearest agreeing track is followed from now on.
+        const double limit = setup_.gaze.cross_check.max_distance_m;
+        const std::pair<uint32_t, Eigen::Vector2d>* best = nullptr;
+        double best_d = limit;
+        for (const auto& other : cue_->others) {
+          const CrossCheckResult o = cross_check(p_world, other.second, limit);
+          if (o.status == Status::kOk && !o.disagree && o.distance_m <= best_d) {
+            best = &other;
+            best_d = o.distance_m;
+          }
+        }
+        if (best != nullptr) {
+          track_id_ = best->first;
+          cue_->track_id = best->first;
+          cue_->ground_m = best->second;
+          cross_checker_.reset();
+          ++counters_.track_handovers;
+          cc = cross_check(p_world, cue_->ground_m, limit);
+        }
+      }
       st.cross_checked = cc.status == Status::kOk;
       st.cross_check_distance_m = cc.distance_m;
     }

@@ -62,6 +62,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -173,6 +174,11 @@ struct IntruderCue {
   int64_t stamp_ns = 0;
   Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d ground_velocity_mps = Eigen::Vector2d::Zero();
+  /// The tracker's other tracks of the same stamp: id and ground position [m]. The tracker
+  /// often has one person as several tracks (their parts, a fragment left where they stood):
+  /// when the followed one disagrees with the head's target and one of these agrees, that one
+  /// is followed instead of a new saccade to the first (seed 001 §2.1's cross-check).
+  std::vector<std::pair<uint32_t, Eigen::Vector2d>> others;
 };
 
 /// One stereo frame: both images rendered (or taken) from `head` at `stamp_ns`.
@@ -246,6 +252,7 @@ struct GazeTrackerCounters {
   uint64_t flow_overruled = 0;        ///< flow measurements with a part replaced by the correlation's rate
   uint64_t acquired_by_motion = 0;    ///< gross saccades whose template was cut where the target moved
   uint64_t acquired_at_centre = 0;    ///< ... cut at the centre (nothing moved, or the target was there)
+  uint64_t track_handovers = 0;       ///< the followed track changed to another that agreed with the head
 };
 
 class GazeTracker {

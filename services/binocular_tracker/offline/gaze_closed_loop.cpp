@@ -189,8 +189,12 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
     if (t >= params.cue_start_s && (ground.array() >= params.critical_min_m.array()).all() &&
         (ground.array() <= params.critical_max_m.array()).all()) {
       if (result.first_cue_s < 0) result.first_cue_s = t;
-      tracker.cue({.track_id = params.target_id, .stamp_ns = t_ns, .ground_m = ground,
-                   .ground_velocity_mps = walker->velocity_mps.head<2>()});
+      const bool offset = params.cue_offset_from_s >= 0.0 && t >= params.cue_offset_from_s;
+      IntruderCue cue{.track_id = params.target_id, .stamp_ns = t_ns,
+                      .ground_m = offset ? Eigen::Vector2d(ground + params.cue_offset_m) : ground,
+                      .ground_velocity_mps = walker->velocity_mps.head<2>(), .others = {}};
+      if (params.truth_as_other_track) cue.others.emplace_back(params.target_id + 1, ground);
+      tracker.cue(cue);
     }
 
     StereoFrame frame;

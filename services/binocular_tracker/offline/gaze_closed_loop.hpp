@@ -53,6 +53,12 @@ struct GazeLoopParams {
   double duration_s = 6.0;
   /// Cues from this time on, while the walker's ground position is inside the critical area.
   double cue_start_s = 0.3;
+  /// From cue_offset_from_s on (< 0: never) the cued track's ground position is off by
+  /// cue_offset_m (a track of the walker's upper body, or a fragment); with
+  /// truth_as_other_track the walker's true position comes as another track (id target_id + 1).
+  double cue_offset_from_s = -1.0;
+  Eigen::Vector2d cue_offset_m = Eigen::Vector2d::Zero();
+  bool truth_as_other_track = false;
   Eigen::Vector2d critical_min_m{-20.0, -10.0};
   Eigen::Vector2d critical_max_m{20.0, 15.0};
   /// The tracker (its geometry and head are overwritten by the fields above).

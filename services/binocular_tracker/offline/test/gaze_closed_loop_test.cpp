@@ -92,6 +92,32 @@ TEST(GazeClosedLoop, PursuitErrorUnderFivePxAndDepthErrorUnderThreePercent) {
   EXPECT_EQ(r.counters.acquired_at_centre, 0u);
 }
 
+// The tracker's track of the walker drifts 3 m behind them (a track of their upper body; the
+// cross-check of seed 001 §2.1 flags it): without another track the head re-acquires where
+// that track says; when the tracker also has the walker as another track, the head follows
+// that one and goes on pursuing.
+TEST(GazeClosedLoop, AFollowedTrackThatDisagreesHandsOverToTheTrackOnTheTarget) {
+  GazeLoopParams p = walker_scenario();
+  p.cue_offset_from_s = 2.0;
+  p.cue_offset_m = {0.0, 3.0};
+  const auto reacquired = [](const GazeLoopResult& r) {
+    return std::any_of(r.transitions.begin(), r.transitions.end(),
+                       [](const GazeTransition& t) { return t.cause == TransitionCause::kCrossCheckFailed; });
+  };
+  const GazeLoopResult alone = run_gaze_closed_loop(p);
+  EXPECT_TRUE(reacquired(alone)) << format_result(alone);
+  EXPECT_EQ(alone.counters.track_handovers, 0u);
+
+  p.truth_as_other_track = true;
+  const GazeLoopResult handed = run_gaze_closed_loop(p);
+  SCOPED_TRACE(format_result(handed));
+  EXPECT_FALSE(reacquired(handed));
+  EXPECT_EQ(handed.counters.track_handovers, 1u);
+  EXPECT_FALSE(any_loss_after(handed, 0.0));
+  EXPECT_TRUE(pursuing(handed.frames.back().status.state));
+  EXPECT_EQ(handed.frames.back().status.track_id, p.target_id + 1);
+}
+
 // Issue 9: "a target that leaves the field of view brings the head back to Waiting". The
 // walker walks past the head's right side beyond the pan limit (−96.3°); the cues stop when
 // it leaves the critical area (y < −10 m), as the surveillance tracker's would.
