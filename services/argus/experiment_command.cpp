@@ -6,6 +6,7 @@
 
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,7 @@ ge::TrialRanges ranges_of(const fs::path& deploy_dir) {
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
+  f.close();
   if (!f) throw runtime_error("cannot write " + path.string());
 }
 
@@ -96,6 +98,10 @@ ge::TrialResult run_trial(const ExperimentOptions& o, const ge::TrialSpec& spec,
                           app::ShutdownSignal& shutdown, cv::Mat& picture) {
   ge::TrialResult r;
   r.spec = spec;
+  // The seed's folder holds this trial only: what an earlier experiment left there goes, so
+  // that what is there is what the table says.
+  std::error_code ec;
+  fs::remove_all(dir, ec);
   fs::create_directories(dir);
   const fs::path world_path = fs::absolute(dir / "world.pbtxt");
   write_text(world_path, world_file_text(spec));
@@ -121,6 +127,10 @@ ge::TrialResult run_trial(const ExperimentOptions& o, const ge::TrialSpec& spec,
   launch::Launcher launcher(std::move(plan), lo);
   const int rc = launcher.run(shutdown);
   const fs::path run_dir = launcher.run_dir();
+  if (shutdown.requested()) {  // cut short: not a run to score
+    r.failure = "stopped by a signal (logs in " + run_dir.string() + ")";
+    return r;
+  }
   if (rc != 0) {
     r.failure = "the launch exited with " + std::to_string(rc) + " (logs in " + run_dir.string() + ")";
     return r;
@@ -134,6 +144,10 @@ ge::TrialResult run_trial(const ExperimentOptions& o, const ge::TrialSpec& spec,
   const gaze::report::GazeLog log = gaze::report::read_gaze_recording(recording.string(), {}, counts);
   if (counts.statuses == 0) {
     r.failure = recording.string() + " holds no gaze status";
+    return r;
+  }
+  if (!counts.problems.empty()) {
+    r.failure = recording.string() + " is damaged: " + counts.problems.front();
     return r;
   }
   const world::World world(spec.world);
@@ -159,6 +173,12 @@ int run_experiment(ExperimentOptions o) {
   if (seeds.empty()) {
     for (uint32_t i = 0; i < o.trials; ++i) seeds.push_back(o.first_seed + i);
   }
+  // A seed once: its folder holds one trial.
+  std::vector<uint64_t> unique;
+  for (const uint64_t seed : seeds) {
+    if (std::find(unique.begin(), unique.end(), seed) == unique.end()) unique.push_back(seed);
+  }
+  seeds = unique;
   // Every world first: a range that leaves no room fails now, not after an hour of runs.
   std::vector<ge::TrialSpec> specs;
   for (const uint64_t seed : seeds) specs.push_back(ge::make_trial(base, ranges, seed));
@@ -174,8 +194,15 @@ int run_experiment(ExperimentOptions o) {
   for (size_t i = 0; i < specs.size() && !shutdown.requested(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     cv::Mat picture;
-    ge::TrialResult r = run_trial(o, specs[i], fs::path(o.out) / ("seed_" + std::to_string(specs[i].seed)), shutdown,
-                                  picture);
+    ge::TrialResult r;
+    try {
+      r = run_trial(o, specs[i], fs::path(o.out) / ("seed_" + std::to_string(specs[i].seed)), shutdown, picture);
+    } catch (const std::exception& e) {  // this trial failed; the others and the table go on
+      r = ge::TrialResult{};
+      r.spec = specs[i];
+      r.failure = e.what();
+      picture = cv::Mat();
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "[" << i + 1 << "/" << specs.size() << "] seed " << r.spec.seed << " (" << ge::describe(r.spec) << "): ";
     if (!r.ran) {
@@ -193,15 +220,16 @@ int run_experiment(ExperimentOptions o) {
     std::cout << " (" << fixed(wall, 1) << " s)" << std::endl;
     results.push_back(std::move(r));
     pictures.push_back(std::move(picture));
+    // The table after every trial: a long experiment stopped or crashed keeps what it ran.
+    write_text(fs::path(o.out) / "table.md", ge::format_table_markdown(results));
+    write_text(fs::path(o.out) / "table.csv", ge::format_table_csv(results));
   }
   const std::string table = ge::format_table_markdown(results);
-  write_text(fs::path(o.out) / "table.md", table);
-  write_text(fs::path(o.out) / "table.csv", ge::format_table_csv(results));
   const fs::path sheet = fs::path(o.out) / "sheet.png";
   if (!results.empty()) viz::write_png(sheet.string(), ge::draw_sheet(results, pictures));
   std::cout << "\n" << table << "\ntable: " << (fs::path(o.out) / "table.md").string() << " (and table.csv), sheet: "
             << sheet.string() << ", each run in " << (fs::path(o.out) / "seed_<N>").string() << "\n";
-  if (results.size() < specs.size()) {
+  if (shutdown.requested()) {
     std::cout << "stopped after " << results.size() << " of " << specs.size() << " trials (signal)\n";
     return 1;
   }
@@ -235,7 +263,8 @@ Command add_experiment(CLI::App& app) {
       "(0.5-2.0 m/s) and entry time, 0-6 people crossing outside the area, and sometimes a pillar, a second\n"
       "intruder and a change of light. The same seed gives the same world and, in lockstep, the same run.\n"
       "Targets per run (the table's F P L D): fixated within 0.5 s of the first intrusion; pursuit on the\n"
-      "intruder with error p95 <= 5 px and max <= 10 px; at most one loss; depth error p95 <= 3 % at 3-8 m.\n"
+      "intruder (off target in <= 5 % of the checked frames) with error p95 <= 5 px and max <= 10 px; at\n"
+      "most one loss; fixated and depth error p95 <= 3 % at 3-8 m.\n"
       "Exit 0 when every run ran (whatever the results), 1 when one failed or the command was stopped.");
   return [o, gaze]() -> int { return gaze->parsed() ? run_experiment(*o) : -1; };
 }

@@ -52,10 +52,17 @@ TEST(ExperimentGaze, ASeedRunsTheScenarioOnItsWorldAndTheSameSeedGivesTheSameRow
   }
   const std::string csv = read_all(a.dir + "/table.csv");
   ASSERT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << csv;
+  const std::string header = csv.substr(0, csv.find('\n'));
   const std::string row = csv.substr(csv.find('\n') + 1);
-  EXPECT_EQ(row.rfind("7,", 0), 0u) << row;
-  EXPECT_NE(row.find(",1,"), std::string::npos) << "the run ran: " << row;
-  // The intruder was cued and the head fixated someone: the report of the run says so.
+  const auto column = [](const std::string& line, size_t k) {
+    size_t from = 0;
+    for (size_t i = 0; i < k; ++i) from = line.find(',', from) + 1;
+    return line.substr(from, line.find_first_of(",\n", from) - from);
+  };
+  ASSERT_EQ(column(header, 9), "ran") << header;
+  EXPECT_EQ(column(row, 0), "7") << row;
+  EXPECT_EQ(column(row, 9), "1") << "the run ran: " << row;
+  // The intruder was cued: the report of the run says so.
   const std::string report = read_all(a.dir + "/seed_7/report.txt");
   EXPECT_NE(report.find("intrusions: "), std::string::npos) << report;
   EXPECT_EQ(report.find("intrusions: 0"), std::string::npos) << report;

@@ -619,15 +619,17 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
     // seed 001 §2.1: cross-check with the surveillance tracker's position of the same stamp.
     if (cue_ && cue_->stamp_ns == frame.stamp_ns && cue_->track_id == track_id_) {
       CrossCheckResult cc = cross_checker_.check(p_world, cue_->ground_m);
-      if (cc.status == Status::kOk && cc.disagree) {
-        // Another track of this stamp where the head's target is: the same person as another
-        // track of the tracker (measured: the intrusion raised by a track of a walker's upper
-        // body 3.4 m behind them, the head on the walker re-acquiring that empty spot again
-        // and again). The nearest agreeing track is followed from now on.
+      if (cc.status == Status::kOk && cross_checker_.flagged()) {
+        // The followed track has disagreed long enough to re-acquire it. Another track of this
+        // stamp where the head's target is: the same person as another track of the tracker
+        // (measured: the intrusion raised by a track of a walker's upper body 3.4 m behind
+        // them, the head on the walker re-acquiring that empty spot again and again). The
+        // nearest agreeing track is followed from now on, instead of the saccade.
         const double limit = setup_.gaze.cross_check.max_distance_m;
         const std::pair<uint32_t, Eigen::Vector2d>* best = nullptr;
         double best_d = limit;
         for (const auto& other : cue_->others) {
+          if (other.first == track_id_) continue;
           const CrossCheckResult o = cross_check(p_world, other.second, limit);
           if (o.status == Status::kOk && !o.disagree && o.distance_m <= best_d) {
             best = &other;

@@ -244,7 +244,7 @@ TrialVerdict judge(const TrialResult& r) {
   const bool on_intruder = s.truth_frames > 0 && 20 * s.off_target_frames <= s.truth_frames;
   v.pursuit_ok = s.fixated_s >= 0 && on_intruder && s.p95_on_target_error_px <= 5.0 && s.max_on_target_error_px <= 10.0;
   v.losses_ok = s.fixated_s >= 0 && s.losses <= 1;
-  v.depth_ok = s.depth_frames == 0 || s.p95_depth_error <= 0.03;
+  v.depth_ok = s.fixated_s >= 0 && (s.depth_frames == 0 || s.p95_depth_error <= 0.03);
   return v;
 }
 
@@ -261,16 +261,17 @@ double first_saccade_duration_s(const report::GazeLog& log) {
   for (const report::GazeFrame& f : log.frames) {
     if (!f.transitioned) continue;
     if (cued < 0 && f.previous_state == "waiting" && f.state == "saccade") cued = f.stamp_ns;
-    if (cued >= 0 && f.previous_state == "saccade" && f.state == "fixation") return 1e-9 * static_cast<double>(f.stamp_ns - cued);
+    if (cued >= 0 && f.previous_state == "saccade") {
+      if (f.state == "fixation") return 1e-9 * static_cast<double>(f.stamp_ns - cued);
+      cued = -1;  // timed out back to waiting: the next cue starts anew
+    }
   }
   return -1.0;
 }
 
 namespace {
 
-const char* const kStates[] = {"waiting", "saccade", "fixation", "pursuit", "vergence"};
-
-std::string share_of(const TrialResult& r, const char* state) {
+std::string share_of(const TrialResult& r, const std::string& state) {
   const auto it = r.state_share.find(state);
   return fixed(100.0 * (it == r.state_share.end() ? 0.0 : it->second), 0);
 }
@@ -282,7 +283,7 @@ std::string or_dash(bool known, double v, int digits) { return known ? fixed(v, 
 std::string format_table_markdown(const std::vector<TrialResult>& results) {
   std::ostringstream o;
   o << "| seed | draw | fixation delay (saccade) s | error mean / p95 / max px | off target | losses | depth p95 / max % "
-       "| waiting / saccade / fixation / pursuit / vergence % | targets |\n"
+       "| waiting / saccade / µsaccade / fixation / pursuit / vergence % | targets |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
   size_t fix = 0, pursuit = 0, losses = 0, depth = 0, ran = 0;
   for (const TrialResult& r : results) {
@@ -305,7 +306,8 @@ std::string format_table_markdown(const std::vector<TrialResult>& results) {
       << or_dash(s.truth_frames > 0, s.max_on_target_error_px, 2) << " | " << s.off_target_frames << "/"
       << s.truth_frames << " | " << s.losses << " | " << or_dash(s.depth_frames > 0, 100.0 * s.p95_depth_error, 2)
       << " / " << or_dash(s.depth_frames > 0, 100.0 * s.max_depth_error, 2) << " | ";
-    for (size_t i = 0; i < std::size(kStates); ++i) o << (i ? " / " : "") << share_of(r, kStates[i]);
+    const auto& states = report::state_names();
+    for (size_t i = 0; i < states.size(); ++i) o << (i ? " / " : "") << share_of(r, states[i]);
     o << " | " << (v.fixated_in_time ? "F" : "-") << (v.pursuit_ok ? "P" : "-") << (v.losses_ok ? "L" : "-")
       << (v.depth_ok ? "D" : "-") << " |\n";
   }
@@ -320,7 +322,7 @@ std::string format_table_markdown(const std::vector<TrialResult>& results) {
     << "- P pursuit on the intruder (off target <= 5 % of the checked frames), error p95 <= 5 px and max <= 10 px: "
     << rate(pursuit) << "\n"
     << "- L at most one loss: " << rate(losses) << "\n"
-    << "- D depth error p95 <= 3 % at 3-8 m: " << rate(depth) << "\n";
+    << "- D fixated, depth error p95 <= 3 % at 3-8 m: " << rate(depth) << "\n";
   return o.str();
 }
 
@@ -329,7 +331,7 @@ std::string format_table_csv(const std::vector<TrialResult>& results) {
   o << "seed,approach,speed_mps,entry_s,others,pillars,second_intruder,brightness_change_s,brightness_after,ran,"
        "first_intrusion_s,first_saccade_s,fixated_s,fixation_delay_s,mean_error_px,p95_error_px,max_error_px,truth_frames,"
        "off_target_frames,losses,reacquisitions,depth_frames,mean_depth_error,p95_depth_error,max_depth_error";
-  for (const char* s : kStates) o << ",share_" << s;
+  for (const std::string& st : report::state_names()) o << ",share_" << (st == "micro-saccade" ? "micro_saccade" : st);
   o << ",fixated_in_time,pursuit_ok,losses_ok,depth_ok\n";
   for (const TrialResult& r : results) {
     const TrialSpec& t = r.spec;
@@ -343,7 +345,7 @@ std::string format_table_csv(const std::vector<TrialResult>& results) {
       << s.truth_frames << "," << s.off_target_frames << "," << s.losses << "," << s.reacquisitions << ","
       << s.depth_frames << "," << fixed(s.mean_depth_error, 5) << "," << fixed(s.p95_depth_error, 5) << ","
       << fixed(s.max_depth_error, 5);
-    for (const char* st : kStates) {
+    for (const std::string& st : report::state_names()) {
       const auto it = r.state_share.find(st);
       o << "," << fixed(it == r.state_share.end() ? 0.0 : it->second, 4);
     }

@@ -12,7 +12,8 @@
 // - 0-6 people crossing the plaza outside the area (behind it, or beside it): the distractors
 //   a fovea sees behind and next to the intruder;
 // - sometimes a thin pillar between the head and the intruder's path, a second intruder who
-//   enters the area 3-6 s later from another side (the head must stay on the first), and a
+//   enters the area 3-6 s after the start, from a side drawn anew (the head must stay on the
+//   first), and a
 //   change of the light the eyes see (camera_head's stereo_head.brightness_*).
 
 #include <cstdint>
@@ -92,14 +93,15 @@ struct TrialVerdict {
   bool fixated_in_time = false;   ///< fixated within 0.5 s of the first intrusion
   bool pursuit_ok = false;        ///< on-target error p95 <= 5 px and max <= 10 px
   bool losses_ok = false;         ///< at most one loss
-  bool depth_ok = false;          ///< depth error p95 <= 3 % (frames at 3-8 m); true without such frames
+  bool depth_ok = false;          ///< fixated, and depth error p95 <= 3 % (frames at 3-8 m; true without such frames)
 };
 [[nodiscard]] TrialVerdict judge(const TrialResult& r);
 
 /// The share of frames in each state of the log ("waiting", "saccade", ...).
 [[nodiscard]] std::map<std::string, double> state_shares(const report::GazeLog& log);
 
-/// From the first waiting → saccade transition to the next saccade → fixation [s]; -1 if none.
+/// From the first waiting → saccade transition to the saccade → fixation that ends it [s]; a
+/// saccade that times out back to waiting starts the count anew at the next cue. -1 if none.
 [[nodiscard]] double first_saccade_duration_s(const report::GazeLog& log);
 
 /// The table as Markdown (one row per trial, then the pass rates of the targets) and as CSV.

@@ -199,6 +199,11 @@ std::string format_summary(const GazeSummary& s, const GazeLog& log) {
   return out.str();
 }
 
+const std::vector<std::string>& state_names() {
+  static const std::vector<std::string> names{"waiting", "saccade", "micro-saccade", "fixation", "pursuit", "vergence"};
+  return names;
+}
+
 cv::Mat draw_report(const GazeLog& log, const GazeSummary& s) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // 1. The ground plane: the fixated person's path (truth) and the head's estimate.
@@ -268,7 +273,7 @@ cv::Mat draw_report(const GazeLog& log, const GazeSummary& s) {
   depth_panel.y_from_zero = true;
   const cv::Mat c = viz::plot_lines(depths, depth_panel);
   // 4. The state over time (0 waiting ... 5 vergence).
-  const std::vector<std::string> names{"waiting", "saccade", "micro-saccade", "fixation", "pursuit", "vergence"};
+  const std::vector<std::string>& names = state_names();
   viz::Series state = series("0 waiting 1 saccade 2 usaccade 3 fixation 4 pursuit 5 vergence", cv::Scalar{120, 60, 20});
   for (size_t i = 0; i < log.frames.size(); ++i) {
     const auto it = std::find(names.begin(), names.end(), log.frames[i].state);

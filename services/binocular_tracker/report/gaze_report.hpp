@@ -99,6 +99,10 @@ struct GazeSummary {
   std::vector<Eigen::Vector2d> person_path_m;  ///< their ground position at every frame
 };
 
+/// The states as GazeFrame::state names them, in the order of the state plot (0 waiting ...
+/// 5 vergence).
+[[nodiscard]] const std::vector<std::string>& state_names();
+
 /// Scores the log; `world` null = no truth. `intruder_id`: the person the head should be on
 /// (the world config's target_id); 0: the one under the first match after each gross
 /// saccade (a match on anyone else, or a first match on nobody, is off target). Times in the

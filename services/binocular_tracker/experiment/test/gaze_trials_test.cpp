@@ -36,10 +36,6 @@ TEST(GazeTrials, ASeedGivesOneWorldAndOtherSeedsOthers) {
   std::set<std::string> worlds;
   for (uint64_t seed = 1; seed <= 50; ++seed) worlds.insert(make_trial(plaza_base(), r, seed).world.SerializeAsString());
   EXPECT_EQ(worlds.size(), 50u);
-  // Neighbouring seeds draw independently: no stream is another's shifted by one.
-  for (uint64_t seed = 1; seed < 50; ++seed) {
-    EXPECT_NE(make_trial(plaza_base(), r, seed).speed_mps, make_trial(plaza_base(), r, seed + 1).speed_mps);
-  }
 }
 
 TEST(GazeTrials, TheIntruderEntersTheAreaAtTheTimeDrawnAndTheOthersStayOut) {
@@ -89,7 +85,10 @@ TEST(GazeTrials, TheIntruderEntersTheAreaAtTheTimeDrawnAndTheOthersStayOut) {
   // About 30 % each (60 of 200): drawn, and not always.
   EXPECT_GT(pillars, 30u);
   EXPECT_LT(pillars, 90u);
-  EXPECT_LT(first_ten_pillars, 7u) << "seeds 1-10 are a sample like any other";
+  // Neighbouring seeds draw independently (a stream seeded at seed·γ made seed s + 1's draws
+  // seed s's shifted by one, and 7 of seeds 1-8 had a pillar): seeds 1-10 are a sample like
+  // any other.
+  EXPECT_LT(first_ten_pillars, 7u);
   EXPECT_GT(seconds, 30u);
   EXPECT_GT(lights, 30u);
 }
