@@ -160,6 +160,18 @@ uint64_t visit_chunk_records(std::span<const uint8_t> body, const ScanVisitor& v
 
 }  // namespace
 
+ScanReport scan_mcap_by_topic(const std::string& path,
+                              const std::function<void(const std::string& topic, const MessageView&)>& on_message) {
+  std::map<uint16_t, std::string> topic_of;
+  ScanVisitor v;
+  v.on_channel = [&](const ChannelRecord& c) { topic_of[c.id] = c.topic; };
+  v.on_message = [&](const MessageView& m) {
+    const auto it = topic_of.find(m.channel_id);
+    if (it != topic_of.end()) on_message(it->second, m);
+  };
+  return scan_mcap(path, v);
+}
+
 ScanReport scan_mcap(const std::string& path, const ScanVisitor& v) {
   // Mapped, not read: a recording can be larger than memory; pages come and go as needed.
   const MappedFile mapped(path);

@@ -71,6 +71,11 @@ struct ScanVisitor {
 /// Throws argus::Error only when the file cannot be opened or is not MCAP at all.
 ScanReport scan_mcap(const std::string& path, const ScanVisitor& visitor);
 
+/// scan_mcap for readers that dispatch on the topic: each message with its channel's topic
+/// (messages of a channel not yet seen are skipped, as no topic names them).
+ScanReport scan_mcap_by_topic(const std::string& path,
+                              const std::function<void(const std::string& topic, const MessageView&)>& on_message);
+
 /// Rebuilds a valid, indexed MCAP at `out_path` from everything intact in `in_path` (a file
 /// whose writer was killed, a truncated or damaged one). Returns the report of the scan.
 ScanReport recover_mcap(const std::string& in_path, const std::string& out_path);

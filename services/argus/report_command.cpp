@@ -27,18 +27,12 @@ struct ReadCounts {
 
 nav::report::MissionLog read_mission(const std::string& path, ReadCounts& counts) {
   nav::report::MissionLog log;
-  std::map<uint16_t, std::string> topic_of;
   msg::VehicleState state;
   msg::NavDiagnostics diag;
   msg::MissionEvent event;
   bool have_phase = false;
   nav::report::Phase last_phase = nav::report::Phase::kTakeOff;
-  record::ScanVisitor v;
-  v.on_channel = [&](const record::ChannelRecord& c) { topic_of[c.id] = c.topic; };
-  v.on_message = [&](const record::MessageView& m) {
-    const auto it = topic_of.find(m.channel_id);
-    if (it == topic_of.end()) return;
-    const std::string& topic = it->second;
+  const auto on_message = [&](const std::string& topic, const record::MessageView& m) {
     if (topic == topics::kVehicleState) {
       if (!dds::decode_cdr<msg::VehicleStatePubSubType>(m.data, state)) return (void)++counts.undecodable;
       ++counts.states;
@@ -92,7 +86,7 @@ nav::report::MissionLog read_mission(const std::string& path, ReadCounts& counts
       log.events.push_back(e);
     }
   };
-  const record::ScanReport r = record::scan_mcap(path, v);
+  const record::ScanReport r = record::scan_mcap_by_topic(path, on_message);
   for (const auto& p : r.problems) std::cerr << "argus report: " << path << ": " << p << "\n";
   return log;
 }

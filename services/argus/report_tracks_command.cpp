@@ -45,15 +45,10 @@ struct ReadCounts {
 // Pass 1: every TrackList and ZoneEvent, and how many images there are.
 sr::TracksLog read_tracks(const TracksOptions& o, ReadCounts& counts) {
   sr::TracksLog log;
-  std::map<uint16_t, std::string> topic_of;
   msg::TrackList list;
   msg::ZoneEvent event;
-  record::ScanVisitor v;
-  v.on_channel = [&](const record::ChannelRecord& c) { topic_of[c.id] = c.topic; };
-  v.on_message = [&](const record::MessageView& m) {
-    const auto it = topic_of.find(m.channel_id);
-    if (it == topic_of.end()) return;
-    if (it->second == o.tracks_topic) {
+  const auto on_message = [&](const std::string& topic, const record::MessageView& m) {
+    if (topic == o.tracks_topic) {
       if (!dds::decode_cdr<msg::TrackListPubSubType>(m.data, list)) return (void)++counts.undecodable;
       ++counts.track_lists;
       sr::FrameTracks f;
@@ -62,18 +57,18 @@ sr::TracksLog read_tracks(const TracksOptions& o, ReadCounts& counts) {
       f.blobs = list.blobs();
       for (const auto& t : list.tracks()) f.tracks.push_back(surveillance::from_msg(t));
       log.frames.push_back(std::move(f));
-    } else if (it->second == o.event_topic) {
+    } else if (topic == o.event_topic) {
       if (!dds::decode_cdr<msg::ZoneEventPubSubType>(m.data, event)) return (void)++counts.undecodable;
       ++counts.events;
       sr::ZoneEventRecord r;
       r.event = surveillance::from_msg(event);
       r.area_name = event.area_name().to_string();
       log.events.push_back(std::move(r));
-    } else if (it->second == o.image_topic) {
+    } else if (topic == o.image_topic) {
       ++counts.images;
     }
   };
-  const record::ScanReport r = record::scan_mcap(o.file, v);
+  const record::ScanReport r = record::scan_mcap_by_topic(o.file, on_message);
   for (const auto& p : r.problems) std::cerr << "argus report: " << o.file << ": " << p << "\n";
   return log;
 }

@@ -16,7 +16,6 @@ namespace argus::gaze::report {
 
 GazeLog read_gaze_recording(const std::string& path, const GazeTopics& o, GazeReadCounts& counts) {
   GazeLog log;
-  std::map<uint16_t, std::string> topic_of;
   std::map<int64_t, msg::GazeStatus> status_at;
   std::map<int64_t, msg::HeadState> head_at;
   std::map<int64_t, msg::CameraInfo> info_at;
@@ -24,12 +23,7 @@ GazeLog read_gaze_recording(const std::string& path, const GazeTopics& o, GazeRe
   msg::HeadState head;
   msg::CameraInfo info;
   msg::ZoneEvent event;
-  record::ScanVisitor v;
-  v.on_channel = [&](const record::ChannelRecord& c) { topic_of[c.id] = c.topic; };
-  v.on_message = [&](const record::MessageView& m) {
-    const auto it = topic_of.find(m.channel_id);
-    if (it == topic_of.end()) return;
-    const std::string& topic = it->second;
+  const auto on_message = [&](const std::string& topic, const record::MessageView& m) {
     if (topic == o.status) {
       if (!dds::decode_cdr<msg::GazeStatusPubSubType>(m.data, status)) return (void)++counts.undecodable;
       status_at[status.header().stamp_ns()] = status;
@@ -49,7 +43,7 @@ GazeLog read_gaze_recording(const std::string& path, const GazeTopics& o, GazeRe
       if (log.first_intrusion_s < 0 || t < log.first_intrusion_s) log.first_intrusion_s = t;
     }
   };
-  const record::ScanReport r = record::scan_mcap(path, v);
+  const record::ScanReport r = record::scan_mcap_by_topic(path, on_message);
   counts.problems = r.problems;
   counts.statuses = status_at.size();
   // Exact-stamp join (DESIGN.md §3): each status with the head state and the camera of its frame.
