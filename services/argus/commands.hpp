@@ -33,6 +33,9 @@ Command add_report_tracks(CLI::App& report);
 /// argus report gaze RECORDING [-o PICTURE.png] [--world WORLD.pbtxt] (report_gaze_command.cpp).
 Command add_report_gaze(CLI::App& report);
 
+/// argus calibrate lens [--camera CAMERA.pbtxt] [-o ROWS.pbtxt] (calibrate_command.cpp).
+Command add_calibrate(CLI::App& app);
+
 /// argus experiment gaze [--trials N] [--first-seed S | --seeds A,B] [-o DIR] (experiment_command.cpp).
 Command add_experiment(CLI::App& app);
 

@@ -214,8 +214,10 @@ int run_experiment(ExperimentOptions o) {
                 << (r.first_saccade_s >= 0 ? " (saccade " + fixed(r.first_saccade_s, 2) + " s)" : "")
                 << ", error p95 " << fixed(s.p95_on_target_error_px, 2) << " max " << fixed(s.max_on_target_error_px, 2)
                 << " px, off target " << s.off_target_frames << "/" << s.truth_frames << ", losses " << s.losses
-                << ", depth p95 " << fixed(100.0 * s.p95_depth_error, 2) << " % -> " << (v.fixated_in_time ? "F" : "-")
-                << (v.pursuit_ok ? "P" : "-") << (v.losses_ok ? "L" : "-") << (v.depth_ok ? "D" : "-");
+                << ", depth p95 " << fixed(100.0 * s.p95_depth_error, 2) << " %, in focus "
+                << fixed(100.0 * ge::in_focus_share(s), 0) << " % -> " << (v.fixated_in_time ? "F" : "-")
+                << (v.pursuit_ok ? "P" : "-") << (v.losses_ok ? "L" : "-") << (v.depth_ok ? "D" : "-")
+                << (v.focus_ok ? "A" : "-");
     }
     std::cout << " (" << fixed(wall, 1) << " s)" << std::endl;
     results.push_back(std::move(r));
@@ -262,9 +264,10 @@ Command add_experiment(CLI::App& app) {
       "Each seed draws the intruder's approach (west, east, the far side, across the critical area), speed\n"
       "(0.5-2.0 m/s) and entry time, 0-6 people crossing outside the area, and sometimes a pillar, a second\n"
       "intruder and a change of light. The same seed gives the same world and, in lockstep, the same run.\n"
-      "Targets per run (the table's F P L D): fixated within 0.5 s of the first intrusion; pursuit on the\n"
+      "Targets per run (the table's F P L D A): fixated within 0.5 s of the first intrusion; pursuit on the\n"
       "intruder (off target in <= 5 % of the checked frames) with error p95 <= 5 px and max <= 10 px; at\n"
-      "most one loss; fixated and depth error p95 <= 3 % at 3-8 m.\n"
+      "most one loss; fixated and depth error p95 <= 3 % at 3-8 m; fixated and the target in the lens' depth of field "
+      "in >= 95 % of the pursuit frames from 1 s after the fixation.\n"
       "Exit 0 when every run ran (whatever the results), 1 when one failed or the command was stopped.");
   return [o, gaze]() -> int { return gaze->parsed() ? run_experiment(*o) : -1; };
 }

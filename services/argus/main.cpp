@@ -6,6 +6,7 @@
 //   argus kinematics tolerance --head H --plans P   tolerance plans of a stereo head
 //   argus report mission RUN.mcap -o MAP.png  what a recorded UAV mission did, as a picture
 //   argus report gaze RUN.mcap -o GAZE.png    what the binocular head did in a surveillance run
+//   argus calibrate lens                      seed 001's lens calibration on the simulated eye
 //   argus experiment gaze --trials 20      the surveillance scenario on worlds made from seeds
 //   argus --help                              every subcommand
 
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
   commands.emplace_back(kinematics, argus::cli::add_kinematics(*kinematics));
   auto* report = app.add_subcommand("report", "Summaries and pictures of recorded runs: mission, tracks, gaze");
   commands.emplace_back(report, argus::cli::add_report(*report));
+  auto* calibrate = app.add_subcommand("calibrate", "Calibrate a simulated sensor as its paper does: lens");
+  commands.emplace_back(calibrate, argus::cli::add_calibrate(*calibrate));
   auto* experiment = app.add_subcommand("experiment", "Run a scenario on generated worlds and tabulate: gaze");
   commands.emplace_back(experiment, argus::cli::add_experiment(*experiment));
   try {

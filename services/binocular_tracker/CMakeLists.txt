@@ -29,8 +29,14 @@ endif()
 # closed-loop tests of issue 9 and tuning (gaze_closed_loop_tool, not installed).
 add_library(gaze_closed_loop STATIC offline/gaze_closed_loop.cpp)
 target_include_directories(gaze_closed_loop PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(gaze_closed_loop PUBLIC gaze_core argus_world)
+target_link_libraries(gaze_closed_loop PUBLIC gaze_core argus_world camera_source_core)
 argus_warnings(gaze_closed_loop)
+
+# seed 001 §3.2's lens calibration on the simulated eye (argus calibrate lens).
+add_library(gaze_lens_calibration STATIC offline/lens_calibration.cpp)
+target_include_directories(gaze_lens_calibration PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gaze_lens_calibration PUBLIC gaze_core argus_world camera_source_core)
+argus_warnings(gaze_lens_calibration)
 
 add_executable(gaze_closed_loop_tool offline/gaze_closed_loop_tool.cpp)
 target_link_libraries(gaze_closed_loop_tool PRIVATE gaze_closed_loop)

@@ -2,7 +2,8 @@
 
 # Pure frame logic: synthetic scene, format conversion, intrinsics. No DDS, no files.
 add_library(camera_source_core STATIC
-  core/moving_texture.cpp core/frame_format.cpp core/intrinsics.cpp core/world_view.cpp)
+  core/moving_texture.cpp core/frame_format.cpp core/intrinsics.cpp core/world_view.cpp
+  core/eye_optics.cpp)
 target_include_directories(camera_source_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(camera_source_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(camera_source_core PUBLIC ${OpenCV_LIBS} argus_core argus_world)

@@ -30,13 +30,6 @@ DrivenBy driven_by(const config::CameraSourceConfig& cfg) {
   return DrivenBy::kNone;
 }
 
-double exposure_gain(const config::CameraSourceConfig::StereoHead& c, double aperture_f, double t_s) {
-  if (!(c.reference_f_number() > 0.0) || !(aperture_f > 0.0) || !std::isfinite(aperture_f)) return 1.0;
-  const double brightness =
-      c.brightness_change_s() >= 0.0 && t_s >= c.brightness_change_s() ? c.brightness_after() : c.brightness();
-  const double r = c.reference_f_number() / aperture_f;
-  return brightness * r * r;
-}
 
 SourceParams source_params(const config::CameraSourceConfig& cfg) {
   SourceParams p;
@@ -132,6 +125,7 @@ CameraNode::CameraNode(const config::CameraSourceConfig& cfg, uint32_t domain_id
       source_(driven_by_ != DrivenBy::kNone ? nullptr
                                             : open_source(parse_source_spec(cfg.source()), source_params(cfg))),
       driven_(driven_by_ != DrivenBy::kNone ? std::make_unique<WorldView>(source_params(cfg).world_view) : nullptr),
+      eyes_(driven_by_ == DrivenBy::kHeadEyes ? std::make_unique<EyeRenderer>(eye_optics(cfg)) : nullptr),
       format_(frame_format(cfg)),
       intrinsics_(intrinsics_params(cfg)),
       participant_(app::participant_options(cfg.dds(), domain_id, cfg.name())),
@@ -254,7 +248,6 @@ bool CameraNode::next_driven(DrivenViews& v) {
     v.count = 1;
     v.T_world_camera[0] = driven_->T_world_camera(Eigen::Isometry3d::Identity());
     v.pinhole[0] = driven_->camera();
-    v.exposure_gain = 1.0;
     return true;
   }
   if (head_reader_) {
@@ -263,14 +256,14 @@ bool CameraNode::next_driven(DrivenViews& v) {
     v.stamp_ns = head.header().stamp_ns();
     v.seq = head.header().seq();
     v.count = 2;
-    v.exposure_gain = exposure_gain(cfg_.stereo_head(), head.aperture_f(), time::ns_to_s(v.stamp_ns));
     v.T_world_camera[0] = convert::from_msg(head.T_world_left_camera());
     v.T_world_camera[1] = convert::from_msg(head.T_world_right_camera());
-    // The lens sets the field of view: fx = zoom / pixel pitch. A NaN or non-positive zoom
-    // makes an invalid camera, which the renderer refuses (counted as a failed frame).
-    world::PinholeCamera k = driven_->camera();
-    k.fx_px = k.fy_px = head.zoom_mm() * k.width_px / cfg_.stereo_head().sensor_width_mm();
-    v.pinhole[0] = v.pinhole[1] = k;
+    // The lens sets the field of view, the exposure and the focus (eye_optics.hpp). A NaN or
+    // non-positive setting makes a frame the renderer or the lens refuses (a failed frame).
+    v.lens.zoom_mm = head.zoom_mm();
+    v.lens.aperture_f_number = head.aperture_f();
+    v.lens.focus_dioptre = std::isinf(head.focus_m()) ? 0.0 : 1.0 / head.focus_m();
+    v.pinhole[0] = v.pinhole[1] = eye_camera(eyes_->optics(), v.lens.zoom_mm);
     return true;
   }
   msg::VehicleState state;
@@ -280,7 +273,6 @@ bool CameraNode::next_driven(DrivenViews& v) {
   v.count = 1;
   v.T_world_camera[0] = driven_->T_world_camera(convert::from_msg(state.T_world_body()));
   v.pinhole[0] = driven_->camera();
-  v.exposure_gain = 1.0;
   return true;
 }
 
@@ -376,12 +368,17 @@ RunSummary CameraNode::run_driven() {
     bool ok = true;
     for (int eye = 0; eye < views.count && ok; ++eye) {
       std::string error;
-      if (!driven_->render_camera(views.T_world_camera[eye], views.pinhole[eye], t_s, raw, &error)) {
+      if (eyes) {
+        const world::Status st = eyes_->render(driven_->renderer(), views.T_world_camera[eye], views.lens, t_s, raw);
+        if (st != world::Status::kOk) error = "cannot render the eye: " + std::string(world::to_string(st));
+      } else {
+        (void)driven_->render_camera(views.T_world_camera[eye], views.pinhole[eye], t_s, raw, &error);
+      }
+      if (!error.empty()) {
         ARGUS_WARN("state " << views.seq << ": " << error);
         ok = false;
         break;
       }
-      if (views.exposure_gain != 1.0) raw.convertTo(raw, -1, views.exposure_gain);  // saturates at 255
       std::string encoding;
       try {
         encoding = format_frame(raw, format_, formatted);

@@ -15,6 +15,7 @@
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/step_reporter.hpp"
 #include "common/dds/writer.hpp"
+#include "services/camera_source/core/eye_optics.hpp"
 #include "services/camera_source/core/frame_format.hpp"
 #include "services/camera_source/core/intrinsics.hpp"
 #include "services/camera_source/core/world_view.hpp"
@@ -42,9 +43,6 @@ struct RunSummary {
 enum class DrivenBy { kNone, kVehicleState, kHeadEyes, kHeadClock };
 [[nodiscard]] DrivenBy driven_by(const config::CameraSourceConfig& cfg);
 
-/// The stereo_head exposure model: brightness(t) · (reference_f_number / N)², 1 when the
-/// model is off (reference 0) or N is not a positive number.
-[[nodiscard]] double exposure_gain(const config::CameraSourceConfig::StereoHead& c, double aperture_f, double t_s);
 
 /// The CameraInfo topic: the config's, else the image topic's sibling ".../camera_info".
 [[nodiscard]] std::string camera_info_topic_for(const config::CameraSourceConfig& cfg);
@@ -81,7 +79,7 @@ class CameraNode {
     int count = 0;
     Eigen::Isometry3d T_world_camera[2];
     world::PinholeCamera pinhole[2];
-    double exposure_gain = 1.0;  ///< the eyes' exposure model (stereo_head), else 1
+    EyeLens lens;  ///< the eyes' lens settings (stereo_head)
   };
   bool next_driven(DrivenViews& v);
   /// Ground truth of world scenes for the frame just published: truth/people, truth/target
@@ -93,6 +91,7 @@ class CameraNode {
   DrivenBy driven_by_;
   std::unique_ptr<FrameSource> source_;  // null when driven by vehicle states
   std::unique_ptr<WorldView> driven_;     // synthetic:city_forward
+  std::unique_ptr<EyeRenderer> eyes_;     // synthetic:stereo_head: the eyes' lens and exposure
   FrameFormat format_;
   IntrinsicsParams intrinsics_;
   dds::Participant participant_;

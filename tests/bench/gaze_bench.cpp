@@ -128,13 +128,7 @@ std::optional<gz::IntruderCue> loop_cue(const argus::world::World& w, const gz::
 
 /// The camera of both eyes as the loop (and argus-camera's synthetic:stereo_head) makes it.
 argus::world::PinholeCamera eye_camera(const gz::GazeLoopParams& p, const argus::dynamics::HeadState& head) {
-  argus::world::PinholeCamera cam;
-  cam.width_px = p.width_px;
-  cam.height_px = p.height_px;
-  cam.fx_px = cam.fy_px = head.lens.zoom_mm * p.width_px / p.sensor_width_mm;
-  cam.cx_px = 0.5 * (p.width_px - 1);
-  cam.cy_px = 0.5 * (p.height_px - 1);
-  return cam;
+  return argus::camera::eye_camera(p.eyes, head.lens.zoom_mm);
 }
 
 // The three groups of frames, by the state the tracker was in when the frame came.
@@ -212,7 +206,7 @@ bool tracker_per_frame(int repeats) {
 
   std::printf("gaze loop, walker scenario: %zu stereo frames %dx%d at %.0f Hz (%.1f s); cued at %.2f s, "
               "fixated at %.2f s\n",
-              n, p.width_px, p.height_px, p.frame_rate_hz, p.duration_s, loop.first_cue_s, loop.fixated_s);
+              n, p.eyes.width_px, p.eyes.height_px, p.frame_rate_hz, p.duration_s, loop.first_cue_s, loop.fixated_s);
   std::printf("replayed %d times into a fresh GazeTracker, same states as the loop: %s\n", repeats,
               same ? "yes" : "NO (the figures are not of the loop's work)");
   std::printf("per frame: thread CPU time, the least of the %d passes; one OpenCV thread\n\n", repeats);

@@ -3,7 +3,8 @@
 // camera 8 m up, 90 degree field of view, looking down), beside baselines measured in the
 // same run on the same machine: cv::remap of a 640x480 BGR texture (bilinear, one lookup per
 // pixel) and a memset + copy of the frame. Target (issue): 640x480 in at most 5 ms. Also the
-// time to generate the textures (once per Renderer).
+// time to generate the textures (once per Renderer), and the head's eye through the thin-lens
+// defocus beside the same eye without (--view head_eye for that part alone).
 //
 //   build/bench/render_bench [--repeats 50] [--save DIR] [--view NAME]
 //                                 (--save writes the views as PNG; --view: only views whose
@@ -19,6 +20,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +33,7 @@
 
 #include "common/world/hash.hpp"
 #include "common/world/renderer.hpp"
+#include "common/world/thin_lens.hpp"
 #include "world.pb.h"
 
 namespace {
@@ -236,8 +239,81 @@ int run_digest() {
       }
     }
   }
+  {  // The thin-lens defocus of a plaza frame at a few lens settings (thin_lens.hpp).
+    argus::config::WorldConfig config;
+    config.set_scene(argus::config::WorldConfig::PLAZA);
+    const argus::world::World world(config);
+    argus::world::Renderer renderer(world, argus::world::render_params(config));
+    cv::Mat img, depth, out;
+    const auto T = argus::world::camera_pose({0.0, -14.0, 1.5}, M_PI / 2, 0.08, 0.0);
+    (void)renderer.render(T, cams[0], 2.0, img, &depth);
+    argus::world::Defocus defocus;
+    for (const double focus : {0.0, 0.2, 1.0}) {
+      for (const double n : {1.2, 4.0, 16.0}) {
+        const auto st = defocus.apply(img, depth, {.focal_length_mm = 25.0, .f_number = n, .focus_dioptre = focus,
+                                                   .pixel_pitch_mm = 0.0275}, out);
+        std::snprintf(buf, sizeof buf, "defocus %.1f dpt f/%.1f status %d bgr %016llx", focus, n,
+                      static_cast<int>(st), static_cast<unsigned long long>(mat_digest(out)));
+        line(buf);
+      }
+    }
+  }
   std::snprintf(buf, sizeof buf, "all %016llx", static_cast<unsigned long long>(all));
   line(buf);
+  return 0;
+}
+
+// The binocular head's eye (deploy/surveillance: 320x240, 25 mm on an 8.8 mm sensor, 1.5 m up
+// at the south end of the plaza looking north at people 3-8 m away) rendered as a pinhole
+// frame, beside the same frame with its depth and the thin-lens defocus (common/world/
+// thin_lens.hpp) at three lens settings. Target (issue 30): with blur within 2x of without.
+int run_defocus(int repeats, const std::string& save_dir) {
+  namespace w = argus::world;
+  argus::config::WorldConfig config;
+  config.set_scene(argus::config::WorldConfig::PLAZA);
+  const w::World world(config);
+  w::Renderer renderer(world, w::render_params(config));
+  w::PinholeCamera cam = w::pinhole_from_hfov(320, 240, 1.0);
+  cam.fx_px = cam.fy_px = 25.0 * 320 / 8.8;
+  const Eigen::Vector3d eye(0.0, -14.0, 1.5);
+  const auto pose = [&](int r) {
+    return w::camera_pose(eye, M_PI / 2 + 0.05 * std::sin(r * 0.3), 0.08, 0.0);
+  };
+  cv::Mat img, depth, out;
+  const Timing plain = time_ms(repeats, [&](int r) { (void)renderer.render(pose(r), cam, r / 25.0, img); });
+  std::printf("\nhead eye 320x240, 25 mm (fx %.0f px): pinhole render %.3f ms min / %.3f median\n", cam.fx_px,
+              plain.min_ms, plain.median_ms);
+  const Timing with_depth =
+      time_ms(repeats, [&](int r) { (void)renderer.render(pose(r), cam, r / 25.0, img, &depth); });
+  std::printf("%-34s %10s %10s %12s %12s\n", "lens", "min ms", "median ms", "/ pinhole", "max blur px");
+  std::printf("%-34s %10.3f %10.3f %12.2f %12s\n", "(pinhole with its depth)", with_depth.min_ms,
+              with_depth.median_ms, with_depth.min_ms / plain.min_ms, "");
+  struct Setting {
+    const char* name;
+    double focus_dioptre, f_number;
+  };
+  for (const Setting& st : {Setting{"focused at 5 m, f/4", 0.2, 4.0}, Setting{"focused at 5 m, f/1.2", 0.2, 1.2},
+                            Setting{"focused at 1 m, f/1.2 (worst)", 1.0, 1.2}}) {
+    w::Defocus defocus;
+    const w::ThinLens lens{.focal_length_mm = 25.0, .f_number = st.f_number, .focus_dioptre = st.focus_dioptre,
+                           .pixel_pitch_mm = 8.8 / 320};
+    bool ok = true;
+    const Timing t = time_ms(repeats, [&](int r) {
+      ok = ok && renderer.render(pose(r), cam, r / 25.0, img, &depth) == w::Status::kOk &&
+           defocus.apply(img, depth, lens, out) == w::Status::kOk;
+    });
+    if (!ok) {
+      std::fprintf(stderr, "defocus failed at %s\n", st.name);
+      return 1;
+    }
+    std::printf("%-34s %10.3f %10.3f %12.2f %12.1f\n", st.name, t.min_ms, t.median_ms, t.min_ms / plain.min_ms,
+                defocus.last_max_blur_px());
+    if (!save_dir.empty()) {
+      std::string name = std::string("head_eye_") + st.name;
+      for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) != 0 ? c : '_';
+      cv::imwrite(save_dir + "/" + name + ".png", out);
+    }
+  }
   return 0;
 }
 
@@ -356,5 +432,6 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (std::string("head_eye_defocus").find(only_view) != std::string::npos) return run_defocus(repeats, save_dir);
   return 0;
 }

@@ -89,6 +89,9 @@ TEST(SurveillanceScenario, TheHeadFixatesTheIntruderPursuesMeasuresDepthAndRepea
   // Depth under 3 % at 3-8 m (the walker comes from 9 m to 4.4 m).
   EXPECT_GT(report_value(a.report, "depth_frames"), 50) << a.report;
   EXPECT_LT(report_value(a.report, "max_depth_error"), 3.0) << a.report;  // printed in %
+  // Issue 30: the lens focused on the target (within its depth of field) in pursuit.
+  EXPECT_GT(report_value(a.report, "focus_frames"), 50) << a.report;
+  EXPECT_GE(report_value(a.report, "focus_in_depth_of_field"), 95.0) << a.report;  // printed in %
   EXPECT_NE(a.report.find("waiting -> saccade  (target cued"), std::string::npos) << a.report;
   EXPECT_TRUE(std::filesystem::exists(a.picture) && std::filesystem::file_size(a.picture) > 10000);
   // Determinism: the same scenario again, byte for byte.

@@ -185,9 +185,24 @@ void GazeTracker::reset_vision(bool keep_filters) {
   }
 }
 
-void GazeTracker::start_saccade(const SaccadePlan& plan) {
+void GazeTracker::start_saccade(const SaccadePlan& plan, const dynamics::HeadState& head) {
   plan_ = plan;
   have_plan_ = plan.usable();
+  if (!have_plan_) return;
+  // Focus on the saccade's aim while the head moves. seed 001 §3.3 focuses from the
+  // triangulated depth, which the frames after the saccade do not have until the fixation
+  // (before, the lens stayed where it was through the saccade and the fixation: at infinity in
+  // deploy/surveillance, 0.12 dpt off a target at 8 m, the edge of the depth of field at f/2.8);
+  // the aim is known now, and the lens (1.2 dpt/s) moves while the head does. The ranges from
+  // the eyes where they are now (they move by centimetres in a saccade; the field is metres deep).
+  const kinematics::EyePoses eyes = kinematics::eye_poses(setup_.geometry, head_angles(head));
+  VergenceDepth aim;
+  aim.status = Status::kOk;
+  aim.left_range_m = (plan.aim_world - eyes.T_world_left_camera.translation()).norm();
+  aim.right_range_m = (plan.aim_world - eyes.T_world_right_camera.translation()).norm();
+  aim.depth_m = 0.5 * (aim.left_range_m + aim.right_range_m);
+  const FocusTargets ft = auto_focus(setup_.focus_depth_model, aim, setup_.tracker.zoom_mm, setup_.gaze.auto_focus);
+  if (ft.status == Status::kOk || ft.status == Status::kOutOfRange) focus_target_ = 0.5 * (ft.left + ft.right);
 }
 
 std::optional<Eigen::Vector3d> GazeTracker::predicted_target(int64_t stamp_ns,
@@ -693,7 +708,8 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
         const double dt = time::ns_to_s(frame.stamp_ns - cue_->stamp_ns);
         const Eigen::Vector2d g = cue_->ground_m + dt * cue_->ground_velocity_mps;
         start_saccade(plan_saccade_to_ground(setup_.geometry, setup_.head, frame.head, g,
-                                             cue_->ground_velocity_mps, setup_.gaze.saccade));
+                                             cue_->ground_velocity_mps, setup_.gaze.saccade),
+                      frame.head);
         break;
       }
       case GazeState::kMicroSaccade: {
@@ -707,7 +723,8 @@ GazeOutput GazeTracker::step(const StereoFrame& frame) {
         reset_vision(true);
         if (p) {
           start_saccade(plan_saccade_to_point(setup_.geometry, setup_.head, frame.head, *p, v,
-                                              setup_.gaze.saccade));
+                                              setup_.gaze.saccade),
+                        frame.head);
         } else {
           have_plan_ = false;
         }

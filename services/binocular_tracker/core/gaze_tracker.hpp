@@ -280,7 +280,7 @@ class GazeTracker {
   };
 
   void reset_vision(bool keep_filters);
-  void start_saccade(const SaccadePlan& plan);
+  void start_saccade(const SaccadePlan& plan, const dynamics::HeadState& head);
   [[nodiscard]] std::optional<Eigen::Vector3d> predicted_target(int64_t stamp_ns,
                                                                 Eigen::Vector3d* velocity) const;
   bool measure_flow(const EyeIntrinsics& lk, const EyeIntrinsics& rk, double range_m,

@@ -286,4 +286,91 @@ PolynomialFit ideal_lens_depth_model(int order, double focus_min_dpt, double foc
   return fit_bivariate_polynomial(order, table);
 }
 
+Scalar tenengrad(const cv::Mat& image, const cv::Rect& roi, double threshold) {
+  const Status s = check_image(image);
+  if (s != Status::kOk) return {s, 0.0};
+  const cv::Rect whole(0, 0, image.cols, image.rows);
+  const cv::Rect r = roi.empty() ? whole : roi;
+  if ((r & whole) != r || r.width < 3 || r.height < 3) return {Status::kSizeMismatch, 0.0};
+  if (!std::isfinite(threshold)) return {Status::kNonFinite, 0.0};
+  const cv::Mat grey = vision::to_gray_f32(image(r), "focus image");
+  cv::Mat gx, gy;
+  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+  const auto t2 = static_cast<float>(threshold * threshold);
+  double sum = 0.0;
+  for (int j = 0; j < gx.rows; ++j) {
+    const float* x = gx.ptr<float>(j);
+    const float* y = gy.ptr<float>(j);
+    for (int i = 0; i < gx.cols; ++i) {
+      const float m2 = x[i] * x[i] + y[i] * y[i];
+      if (m2 > t2) sum += m2;
+    }
+  }
+  return {Status::kOk, sum / static_cast<double>(r.area())};
+}
+
+FibonacciSearch::FibonacciSearch(double lo, double hi, int evaluations, Ties ties)
+    : a_(lo), b_(hi), k_(evaluations + 1), ties_(ties), best_x_(0.5 * (lo + hi)),
+      best_value_(-std::numeric_limits<double>::infinity()) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi)) {
+    throw usage_error("FibonacciSearch: the bounds must be finite with lo < hi");
+  }
+  if (evaluations < 3 || evaluations > kMaxEvaluations) {
+    throw usage_error("FibonacciSearch: evaluations must be in [3, " + std::to_string(kMaxEvaluations) + "]");
+  }
+  fib_.assign(static_cast<std::size_t>(k_) + 1, 1.0);
+  for (std::size_t i = 2; i < fib_.size(); ++i) fib_[i] = fib_[i - 1] + fib_[i - 2];
+  x1_ = point(k_ - 2);
+  x2_ = point(k_ - 1);
+}
+
+double FibonacciSearch::point(int numerator_index) const {
+  return a_ + fib_[static_cast<std::size_t>(numerator_index)] / fib_[static_cast<std::size_t>(k_)] * (b_ - a_);
+}
+
+void FibonacciSearch::report(double value) {
+  if (done_) return;
+  ++evaluations_;
+  const double v = std::isfinite(value) ? value : -std::numeric_limits<double>::infinity();
+  if (evaluations_ == 1 || v > best_value_ || (v == best_value_ && (ties_ == Ties::kKeepUpper) == (next() > best_x_))) {
+    best_value_ = v;
+    best_x_ = next();
+  }
+  if (!have_x2_ && pending_ == 1) {  // the first of the two opening points
+    f1_ = v;
+    pending_ = 2;
+    return;
+  }
+  have_x2_ = true;
+  (pending_ == 1 ? f1_ : f2_) = v;
+  // The maximum of a unimodal function is on the side of the larger value. At k = 3 the next
+  // point would coincide with the one kept (both at the middle): the search ends.
+  const bool left = f1_ > f2_ || (f1_ == f2_ && ties_ == Ties::kKeepLower);
+  if (k_ <= 3) {
+    if (left) {
+      b_ = x2_;
+    } else {
+      a_ = x1_;
+    }
+    done_ = true;
+    return;
+  }
+  if (left) {
+    b_ = x2_;
+    x2_ = x1_;
+    f2_ = f1_;
+    --k_;
+    x1_ = point(k_ - 2);
+    pending_ = 1;
+  } else {
+    a_ = x1_;
+    x1_ = x2_;
+    f1_ = f2_;
+    --k_;
+    x2_ = point(k_ - 1);
+    pending_ = 2;
+  }
+}
+
 }  // namespace argus::gaze

@@ -12,6 +12,10 @@
 //    zoom fixed during pursuit, and the depth polynomial solved for foc_p.
 //  - Aperture, §3.1: "a background process that always try to achieve the best aperture
 //    position using an hill climbing grey level variance maximum search".
+//  - Sharpness, §3.2: the calibration table of eq. (20) is measured by focusing on targets at
+//    known depths "using the Fibonacci maximum search procedure of Tennenrad focus criterion"
+//    (OCR of Tenengrad: Tenenbaum 1970, the criterion of Krotkov 1987): tenengrad() and
+//    FibonacciSearch below, the procedure in offline/lens_calibration.hpp.
 
 #include <cstdint>
 #include <optional>
@@ -117,6 +121,58 @@ struct FocusTargets {
 /// units² (the grey conversion of common/vision/image.hpp). Errors as check_image
 /// (image_check.hpp); kSizeMismatch for a roi not inside the image.
 [[nodiscard]] Scalar grey_variance(const cv::Mat& image, const cv::Rect& roi = {});
+
+/// The Tenengrad focus criterion: the mean over `roi` (empty: the whole image) of the squared
+/// Sobel gradient magnitude Gx² + Gy² of the grey image (8-bit grey levels, 3x3 Sobel), each
+/// pixel counted only where the magnitude exceeds `threshold` (noise is not sharpness; 0
+/// counts every pixel). Larger = sharper. Errors as grey_variance; kSizeMismatch also for a roi
+/// smaller than 3x3.
+[[nodiscard]] Scalar tenengrad(const cv::Mat& image, const cv::Rect& roi = {}, double threshold = 0.0);
+
+/// Fibonacci search (Kiefer 1953) for the maximum of a unimodal function on [lo, hi], one
+/// evaluation at a time so that each can be a lens move and a frame: ask next(), measure
+/// there, report(). After E evaluations the maximum is bracketed in [lower(), upper()] of
+/// width 2 (hi − lo) / F_{E+1} (F_0 = F_1 = 1, F_2 = 2, ...; E = 20: 1/8856 of the range):
+/// the fewest evaluations for a given final bracket of any search that compares values only.
+/// Not for a function with several maxima (it finds one of them). A flat top (equal values:
+/// an image whose blur is below what 8 bits show) is left on the side `ties` says, so that
+/// two searches, one each way, find its two ends.
+class FibonacciSearch {
+ public:
+  enum class Ties { kKeepUpper, kKeepLower };
+  /// Throws argus::Error (usage) for non-finite bounds, lo >= hi, or evaluations outside
+  /// [3, kMaxEvaluations].
+  FibonacciSearch(double lo, double hi, int evaluations, Ties ties = Ties::kKeepUpper);
+
+  static constexpr int kMaxEvaluations = 60;
+
+  /// The argument to evaluate next (the last one once done()).
+  [[nodiscard]] double next() const { return pending_ == 1 ? x1_ : x2_; }
+  /// The value at next(); a non-finite value counts as smaller than any other. Ignored once
+  /// done().
+  void report(double value);
+  [[nodiscard]] bool done() const { return done_; }
+  /// The argument of the largest value reported (the midpoint of [lo, hi] before any).
+  [[nodiscard]] double best() const { return best_x_; }
+  [[nodiscard]] double best_value() const { return best_value_; }
+  [[nodiscard]] int evaluations() const { return evaluations_; }
+  /// The current bracket of the maximum.
+  [[nodiscard]] double lower() const { return a_; }
+  [[nodiscard]] double upper() const { return b_; }
+
+ private:
+  [[nodiscard]] double point(int numerator_index) const;
+
+  std::vector<double> fib_;  ///< F_0 = 1, F_1 = 1, F_2 = 2, ... (index = evaluations left)
+  double a_, b_, x1_ = 0.0, x2_ = 0.0, f1_ = 0.0, f2_ = 0.0;
+  int k_;              ///< the index of the current interval's Fibonacci number
+  int pending_ = 1;    ///< which point awaits its value: 1 = x1, 2 = x2
+  bool have_x2_ = false;
+  bool done_ = false;
+  int evaluations_ = 0;
+  Ties ties_;
+  double best_x_, best_value_;
+};
 
 struct ApertureClimberParams {
   /// Aperture range [f-number]: seed 001 Table 1, [1.2 … 16]. min < max.

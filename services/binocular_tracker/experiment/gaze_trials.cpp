@@ -245,7 +245,13 @@ TrialVerdict judge(const TrialResult& r) {
   v.pursuit_ok = s.fixated_s >= 0 && on_intruder && s.p95_on_target_error_px <= 5.0 && s.max_on_target_error_px <= 10.0;
   v.losses_ok = s.fixated_s >= 0 && s.losses <= 1;
   v.depth_ok = s.fixated_s >= 0 && (s.depth_frames == 0 || s.p95_depth_error <= 0.03);
+  v.focus_ok = s.fixated_s >= 0 && in_focus_share(s) >= 0.95;
   return v;
+}
+
+double in_focus_share(const report::GazeSummary& s) {
+  if (s.focus_frames == 0) return 1.0;
+  return static_cast<double>(s.focus_in_field_frames) / static_cast<double>(s.focus_frames);
 }
 
 std::map<std::string, double> state_shares(const report::GazeLog& log) {
@@ -283,13 +289,14 @@ std::string or_dash(bool known, double v, int digits) { return known ? fixed(v, 
 std::string format_table_markdown(const std::vector<TrialResult>& results) {
   std::ostringstream o;
   o << "| seed | draw | fixation delay (saccade) s | error mean / p95 / max px | off target | losses | depth p95 / max % "
-       "| waiting / saccade / µsaccade / fixation / pursuit / vergence % | targets |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
-  size_t fix = 0, pursuit = 0, losses = 0, depth = 0, ran = 0;
+       "| in focus % | waiting / saccade / µsaccade / fixation / pursuit / vergence % | targets |\n"
+       "|---|---|---|---|---|---|---|---|---|---|\n";
+  size_t fix = 0, pursuit = 0, losses = 0, depth = 0, focus = 0, ran = 0;
+  size_t focus_frames = 0, in_field_frames = 0;
   for (const TrialResult& r : results) {
     o << "| " << r.spec.seed << " | " << describe(r.spec) << " | ";
     if (!r.ran) {
-      o << "run failed: " << r.failure << " | | | | | | |\n";
+      o << "run failed: " << r.failure << " | | | | | | | |\n";
       continue;
     }
     ++ran;
@@ -299,17 +306,21 @@ std::string format_table_markdown(const std::vector<TrialResult>& results) {
     pursuit += v.pursuit_ok;
     losses += v.losses_ok;
     depth += v.depth_ok;
+    focus += v.focus_ok;
+    focus_frames += s.focus_frames;
+    in_field_frames += s.focus_in_field_frames;
     o << (s.fixation_delay_s >= 0 ? fixed(s.fixation_delay_s, 2) : std::string("not fixated"))
       << (r.first_saccade_s >= 0 ? " (" + fixed(r.first_saccade_s, 2) + ")" : std::string()) << " | "
       << or_dash(s.truth_frames > 0, s.mean_on_target_error_px, 2) << " / "
       << or_dash(s.truth_frames > 0, s.p95_on_target_error_px, 2) << " / "
       << or_dash(s.truth_frames > 0, s.max_on_target_error_px, 2) << " | " << s.off_target_frames << "/"
       << s.truth_frames << " | " << s.losses << " | " << or_dash(s.depth_frames > 0, 100.0 * s.p95_depth_error, 2)
-      << " / " << or_dash(s.depth_frames > 0, 100.0 * s.max_depth_error, 2) << " | ";
+      << " / " << or_dash(s.depth_frames > 0, 100.0 * s.max_depth_error, 2) << " | "
+      << or_dash(s.focus_frames > 0, 100.0 * in_focus_share(s), 0) << " | ";
     const auto& states = report::state_names();
     for (size_t i = 0; i < states.size(); ++i) o << (i ? " / " : "") << share_of(r, states[i]);
     o << " | " << (v.fixated_in_time ? "F" : "-") << (v.pursuit_ok ? "P" : "-") << (v.losses_ok ? "L" : "-")
-      << (v.depth_ok ? "D" : "-") << " |\n";
+      << (v.depth_ok ? "D" : "-") << (v.focus_ok ? "A" : "-") << " |\n";
   }
   const auto rate = [&](size_t n) {
     return std::to_string(n) + "/" + std::to_string(results.size()) + " (" +
@@ -322,7 +333,13 @@ std::string format_table_markdown(const std::vector<TrialResult>& results) {
     << "- P pursuit on the intruder (off target <= 5 % of the checked frames), error p95 <= 5 px and max <= 10 px: "
     << rate(pursuit) << "\n"
     << "- L at most one loss: " << rate(losses) << "\n"
-    << "- D fixated, depth error p95 <= 3 % at 3-8 m: " << rate(depth) << "\n";
+    << "- D fixated, depth error p95 <= 3 % at 3-8 m: " << rate(depth) << "\n"
+    << "- A fixated, the target within the lens' depth of field (" << fixed(report::kFocusCirclePx, 0)
+    << " px circle) in >= 95 % of the pursuit frames from " << fixed(report::kFocusSettleS, 0)
+    << " s after the fixation: " << rate(focus) << "; of all runs' such frames: "
+    << (focus_frames > 0 ? fixed(100.0 * static_cast<double>(in_field_frames) / static_cast<double>(focus_frames), 1) + " %"
+                         : std::string("none"))
+    << "\n";
   return o.str();
 }
 
@@ -330,9 +347,10 @@ std::string format_table_csv(const std::vector<TrialResult>& results) {
   std::ostringstream o;
   o << "seed,approach,speed_mps,entry_s,others,pillars,second_intruder,brightness_change_s,brightness_after,ran,"
        "first_intrusion_s,first_saccade_s,fixated_s,fixation_delay_s,mean_error_px,p95_error_px,max_error_px,truth_frames,"
-       "off_target_frames,losses,reacquisitions,depth_frames,mean_depth_error,p95_depth_error,max_depth_error";
+       "off_target_frames,losses,reacquisitions,depth_frames,mean_depth_error,p95_depth_error,max_depth_error,"
+       "focus_frames,focus_in_field_frames,p95_focus_error_dpt,max_focus_error_dpt";
   for (const std::string& st : report::state_names()) o << ",share_" << (st == "micro-saccade" ? "micro_saccade" : st);
-  o << ",fixated_in_time,pursuit_ok,losses_ok,depth_ok\n";
+  o << ",fixated_in_time,pursuit_ok,losses_ok,depth_ok,focus_ok\n";
   for (const TrialResult& r : results) {
     const TrialSpec& t = r.spec;
     const report::GazeSummary& s = r.summary;
@@ -344,12 +362,14 @@ std::string format_table_csv(const std::vector<TrialResult>& results) {
       << "," << fixed(s.p95_on_target_error_px, 3) << "," << fixed(s.max_on_target_error_px, 3) << ","
       << s.truth_frames << "," << s.off_target_frames << "," << s.losses << "," << s.reacquisitions << ","
       << s.depth_frames << "," << fixed(s.mean_depth_error, 5) << "," << fixed(s.p95_depth_error, 5) << ","
-      << fixed(s.max_depth_error, 5);
+      << fixed(s.max_depth_error, 5) << "," << s.focus_frames << "," << s.focus_in_field_frames << ","
+      << fixed(s.p95_focus_error_dpt, 4) << "," << fixed(s.max_focus_error_dpt, 4);
     for (const std::string& st : report::state_names()) {
       const auto it = r.state_share.find(st);
       o << "," << fixed(it == r.state_share.end() ? 0.0 : it->second, 4);
     }
-    o << "," << v.fixated_in_time << "," << v.pursuit_ok << "," << v.losses_ok << "," << v.depth_ok << "\n";
+    o << "," << v.fixated_in_time << "," << v.pursuit_ok << "," << v.losses_ok << "," << v.depth_ok << "," << v.focus_ok
+      << "\n";
   }
   return o.str();
 }
@@ -370,7 +390,7 @@ cv::Mat draw_sheet(const std::vector<TrialResult>& results, const std::vector<cv
     const TrialResult& r = results[i];
     const int x = static_cast<int>(i) % columns * tile_width_px, y = static_cast<int>(i) / columns * (tile_h + kCaption);
     const TrialVerdict v = judge(r);
-    const bool all = v.fixated_in_time && v.pursuit_ok && v.losses_ok && v.depth_ok;
+    const bool all = v.fixated_in_time && v.pursuit_ok && v.losses_ok && v.depth_ok && v.focus_ok;
     const cv::Scalar colour = !r.ran ? cv::Scalar{0, 0, 200} : all ? cv::Scalar{30, 120, 30} : cv::Scalar{0, 90, 210};
     const report::GazeSummary& s = r.summary;
     const std::string line1 = "seed " + std::to_string(r.spec.seed) + ": " + describe(r.spec);

@@ -94,7 +94,12 @@ struct TrialVerdict {
   bool pursuit_ok = false;        ///< on-target error p95 <= 5 px and max <= 10 px
   bool losses_ok = false;         ///< at most one loss
   bool depth_ok = false;          ///< fixated, and depth error p95 <= 3 % (frames at 3-8 m; true without such frames)
+  /// Accommodation: fixated, and the target in the lens' depth of field in >= 95 % of the focus
+  /// frames (report::GazeSummary::focus_frames; true without such frames).
+  bool focus_ok = false;
 };
+/// The share of a run's focus frames with the target in the depth of field (1 without any).
+[[nodiscard]] double in_focus_share(const report::GazeSummary& s);
 [[nodiscard]] TrialVerdict judge(const TrialResult& r);
 
 /// The share of frames in each state of the log ("waiting", "saccade", ...).

@@ -134,6 +134,7 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
   for (const world::Box& b : params.extra_boxes) scene.boxes.push_back(b);
   const world::World w(std::move(scene));
   world::Renderer renderer(w, world::render_params(params.world));
+  camera::EyeRenderer eyes(params.eyes);
 
   GazeTrackerSetup setup = params.tracker;
   setup.geometry = params.geometry;
@@ -146,14 +147,14 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
   initial.joints[1].position_rad = params.initial_tilt_rad;
   initial.lens.zoom_mm = setup.tracker.zoom_mm;
   initial.lens.focus_dioptre = 0.2;
-  initial.lens.aperture_f_number = params.reference_f_number;
+  initial.lens.aperture_f_number = params.eyes.reference_f_number;
   dynamics::HeadPlant plant(params.head, initial);
 
   GazeLoopResult result;
   result.lens_fit_rms_m = ideal_lens_depth_model(3, 0.1, 1.0).rms_residual;
   Fnv digest;
   std::vector<world::MoverState> movers;
-  cv::Mat bgr[2], shown[2];
+  cv::Mat shown[2];
   bool tracked_known = false;
   Eigen::Vector3d tracked_offset = Eigen::Vector3d::Zero();  // fixated point − walker feet
 
@@ -162,21 +163,13 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
     const double t = time::ns_to_s(t_ns);
     const dynamics::HeadState head = plant.state();
     const kinematics::EyePoses poses = kinematics::eye_poses(params.geometry, head_angles(head));
-    world::PinholeCamera cam;
-    cam.width_px = params.width_px;
-    cam.height_px = params.height_px;
-    cam.fx_px = cam.fy_px = head.lens.zoom_mm * params.width_px / params.sensor_width_mm;
-    cam.cx_px = 0.5 * (params.width_px - 1);
-    cam.cy_px = 0.5 * (params.height_px - 1);
-    const double gain =
-        (params.brightness_change_s >= 0.0 && t >= params.brightness_change_s ? params.brightness_after
-                                                                               : params.brightness) *
-        std::pow(params.reference_f_number / head.lens.aperture_f_number, 2.0);
+    const world::PinholeCamera cam = camera::eye_camera(params.eyes, head.lens.zoom_mm);
+    const camera::EyeLens lens{.zoom_mm = head.lens.zoom_mm, .focus_dioptre = head.lens.focus_dioptre,
+                               .aperture_f_number = head.lens.aperture_f_number};
     for (int e = 0; e < 2; ++e) {
       const Eigen::Isometry3d& T = e == 0 ? poses.T_world_left_camera : poses.T_world_right_camera;
-      const world::Status s = renderer.render(T, cam, t, bgr[e]);
+      const world::Status s = eyes.render(renderer, T, lens, t, shown[e]);
       if (s != world::Status::kOk) throw usage_error("GazeLoop: a frame could not be rendered");
-      bgr[e].convertTo(shown[e], CV_8UC3, gain);  // saturating
     }
     // The walker, truth.
     (void)w.people_at(t, movers);
@@ -215,7 +208,7 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
     rec.target_in_left_image =
         project(poses.T_world_left_camera, cam.fx_px, walker->position_m + Eigen::Vector3d(0, 0, 1.0),
                 &chest_px) &&
-        std::fabs(chest_px.x()) < params.width_px / 2.0 && std::fabs(chest_px.y()) < params.height_px / 2.0;
+        std::fabs(chest_px.x()) < params.eyes.width_px / 2.0 && std::fabs(chest_px.y()) < params.eyes.height_px / 2.0;
     if (out.transition) {
       result.transitions.push_back(*out.transition);
       const GazeTransition& tr = *out.transition;
@@ -246,8 +239,8 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
       rec.true_depth_m = p_neck.x() - params.geometry.eye_forward_m;
       bool inside = l && r;
       for (const Eigen::Vector2d* e : {&rec.true_left_error_px, &rec.true_right_error_px}) {
-        inside = inside && std::fabs(e->x()) < params.width_px / 2.0 - 8 &&
-                 std::fabs(e->y()) < params.height_px / 2.0 - 8;
+        inside = inside && std::fabs(e->x()) < params.eyes.width_px / 2.0 - 8 &&
+                 std::fabs(e->y()) < params.eyes.height_px / 2.0 - 8;
       }
       // Hidden: the ray from the left eye to the point meets something else first.
       if (inside) {

@@ -1,9 +1,9 @@
 #pragma once
 // The surveillance scenario's gaze loop in one process, without DDS: the plaza world with one
 // scripted walker (known id), the head plant of vehicle_dynamics (head_plant.hpp) stepping at
-// physics_rate_hz, both eyes rendered from each head state with the camera model of
-// argus-camera's synthetic:stereo_head (fx = zoom · width / sensor_width, centred principal
-// point), and the GazeTracker closing the loop:
+// physics_rate_hz, both eyes rendered from each head state through argus-camera's model of
+// the eyes (services/camera_source/core/eye_optics.hpp: the zoom's focal length, the
+// aperture's exposure, the lens' defocus when on), and the GazeTracker closing the loop:
 //
 //   head state k ──► render left/right (eye poses of pan_tilt_head.hpp, t_k) ──► tracker.step
 //        ▲                                                                          │
@@ -14,9 +14,9 @@
 // intrusion), from cue_start_s on. Everything is scored against the world's ground truth and
 // never given to the tracker. Deterministic: no threads, no clock.
 //
-// Aperture: the renderer has no lens, so the loop applies an exposure model to both images,
-// grey · brightness · (reference_f_number / N)², saturating at 255 (the hill of seed 001
-// Fig. 10: the variance grows with the light until the highlights clip).
+// Aperture: the exposure model of eye_optics.hpp, brightness · (reference_f_number / N)²,
+// saturating at 255 (the hill of seed 001 Fig. 10: the variance grows with the light until the
+// highlights clip).
 
 #include <cstdint>
 #include <functional>
@@ -27,6 +27,7 @@
 #include <Eigen/Geometry>
 
 #include "common/world/scene.hpp"
+#include "services/camera_source/core/eye_optics.hpp"
 #include "services/binocular_tracker/core/gaze_tracker.hpp"
 #include "world.pb.h"
 
@@ -38,10 +39,10 @@ struct GazeLoopParams {
   /// Boxes added to the scene (a pillar between the head and the walker).
   std::vector<world::Box> extra_boxes;
   uint32_t target_id = 100;
-  // The eyes, as synthetic:stereo_head.
-  int width_px = 320;
-  int height_px = 240;
-  double sensor_width_mm = 8.8;
+  // The eyes, as synthetic:stereo_head: 320x240 on a 2/3-inch sensor, exposure 1 at f/4 (the
+  // aperture the head starts at), pinhole frames unless eyes.defocus is set.
+  camera::EyeOptics eyes{.width_px = 320, .height_px = 240, .sensor_width_mm = 8.8, .reference_f_number = 4.0,
+                         .brightness = 1.0, .brightness_change_s = -1.0, .brightness_after = 1.0, .defocus = {}};
   // The head: TRICLOPS geometry on a base 1.5 m above the ground at the south end of the plaza,
   // looking north (base x = world +y).
   kinematics::PanTiltHeadGeometry geometry = default_head_geometry();
@@ -63,11 +64,6 @@ struct GazeLoopParams {
   Eigen::Vector2d critical_max_m{20.0, 15.0};
   /// The tracker (its geometry and head are overwritten by the fields above).
   GazeTrackerSetup tracker = default_tracker_setup();
-  // Exposure model (see the top of the file).
-  double reference_f_number = 4.0;
-  double brightness = 1.0;
-  double brightness_change_s = -1.0;  ///< from this time on brightness_after (< 0: never)
-  double brightness_after = 1.0;
 
   [[nodiscard]] static kinematics::PanTiltHeadGeometry default_head_geometry();
   [[nodiscard]] static GazeTrackerSetup default_tracker_setup();

@@ -1,5 +1,6 @@
 #include "services/binocular_tracker/report/gaze_recording.hpp"
 
+#include <cmath>
 #include <map>
 
 #include "argus/msg/gazePubSubTypes.h"
@@ -70,6 +71,9 @@ GazeLog read_gaze_recording(const std::string& path, const GazeTopics& o, GazeRe
     f.cross_check_flagged = st.cross_check_flagged();
     if (const auto h = head_at.find(stamp); h != head_at.end()) {
       f.head_known = true;
+      f.lens_zoom_mm = h->second.zoom_mm();
+      f.lens_f_number = h->second.aperture_f();
+      f.lens_focus_dioptre = std::isinf(h->second.focus_m()) ? 0.0 : 1.0 / h->second.focus_m();
       f.T_world_left = convert::from_msg(h->second.T_world_left_camera());
       f.T_world_right = convert::from_msg(h->second.T_world_right_camera());
       if (!log.head_base_m.allFinite()) log.head_base_m = 0.5 * (f.T_world_left.translation() + f.T_world_right.translation());

@@ -11,6 +11,7 @@
 #include "common/core/statistics.hpp"
 #include "common/core/time.hpp"
 #include "common/viz/line_plot.hpp"
+#include "common/world/thin_lens.hpp"
 
 namespace argus::gaze::report {
 namespace {
@@ -67,7 +68,7 @@ GazeSummary summarize(const GazeLog& log, const world::World* world, uint32_t in
   uint32_t id = 0;  // the person fixated at the last gross saccade
   bool acquiring = false;  // a gross saccade ended; its first match not seen yet
   double measured_sum = 0, depth_sum = 0;
-  std::vector<double> on_target_errors, depth_errors;
+  std::vector<double> on_target_errors, depth_errors, focus_errors;
   size_t measured_n = 0;
   for (const GazeFrame& f : log.frames) {
     const double t = time::ns_to_s(f.stamp_ns);
@@ -133,6 +134,19 @@ GazeSummary summarize(const GazeLog& log, const world::World* world, uint32_t in
               depth_errors.push_back(d);
               depth_sum += d;
             }
+            if (s.fixated_s >= 0 && t >= s.fixated_s + kFocusSettleS && f.lens_zoom_mm > 0) {
+              const double z = (f.T_world_left.inverse() * truth.point_m).z();
+              const world::ThinLens lens{.focal_length_mm = f.lens_zoom_mm, .f_number = f.lens_f_number,
+                                         .focus_dioptre = f.lens_focus_dioptre,
+                                         .pixel_pitch_mm = f.lens_zoom_mm / f.fx_px};
+              if (z > 0 && world::check(lens) == world::Status::kOk) {
+                ++s.focus_frames;
+                if (world::in_depth_of_field(lens, kFocusCirclePx, z)) ++s.focus_in_field_frames;
+                const double fe = std::fabs(f.lens_focus_dioptre - 1.0 / z);
+                s.max_focus_error_dpt = std::max(s.max_focus_error_dpt, fe);
+                focus_errors.push_back(fe);
+              }
+            }
           }
         }
       }
@@ -143,6 +157,7 @@ GazeSummary summarize(const GazeLog& log, const world::World* world, uint32_t in
   if (measured_n > 0) s.mean_measured_error_px = measured_sum / static_cast<double>(measured_n);
   if (s.depth_frames > 0) s.mean_depth_error = depth_sum / static_cast<double>(s.depth_frames);
   s.p95_depth_error = percentile(depth_errors, 0.95);
+  s.p95_focus_error_dpt = percentile(focus_errors, 0.95);
   if (!on_target_errors.empty()) {
     double sum = 0;
     for (double e : on_target_errors) sum += e;
@@ -183,6 +198,15 @@ std::string format_summary(const GazeSummary& s, const GazeLog& log) {
     out << "depth_frames: " << s.depth_frames << " (true depth 3-8 m)\n";
     out << "max_depth_error: " << fixed(100.0 * s.max_depth_error, 2) << " % (mean "
         << fixed(100.0 * s.mean_depth_error, 2) << " %, p95 " << fixed(100.0 * s.p95_depth_error, 2) << " %)\n";
+    out << "focus_frames: " << s.focus_frames << " (on-target pursuit frames from " << fixed(kFocusSettleS, 1)
+        << " s after the fixation)\n";
+    if (s.focus_frames > 0) {
+      out << "focus_in_depth_of_field: "
+          << fixed(100.0 * static_cast<double>(s.focus_in_field_frames) / static_cast<double>(s.focus_frames), 1)
+          << " % (the target within the lens' depth of field for a " << fixed(kFocusCirclePx, 0)
+          << " px circle; focus error p95 " << fixed(s.p95_focus_error_dpt, 3) << " dpt, max "
+          << fixed(s.max_focus_error_dpt, 3) << " dpt)\n";
+    }
   } else {
     out << "note: no --world given: no ground truth (true error and depth error not computed)\n";
   }
@@ -258,10 +282,16 @@ cv::Mat draw_report(const GazeLog& log, const GazeSummary& s) {
   // 3. Depth.
   viz::Series depth = series("estimated D", cv::Scalar{40, 40, 220});
   viz::Series true_depth = series("true D", cv::Scalar{60, 160, 60});
+  // The lens' focused distance (head state), while tracking and nearer than twice the depth
+  // axis would reach (infinity has no place on it).
+  viz::Series focused = series("focused at (lens)", cv::Scalar{200, 120, 30}, 1);
   for (size_t i = 0; i < log.frames.size(); ++i) {
     const GazeFrame& f = log.frames[i];
     depth.x.push_back(times[i]);
     depth.y.push_back(f.position_valid ? f.depth_m : nan);
+    const bool tracking = f.state == "fixation" || pursuing(f.state);
+    focused.x.push_back(times[i]);
+    focused.y.push_back(tracking && f.head_known && f.lens_focus_dioptre > 0.05 ? 1.0 / f.lens_focus_dioptre : nan);
     if (!s.per_frame.empty()) {
       true_depth.x.push_back(times[i]);
       true_depth.y.push_back(s.per_frame[i].on_target ? s.per_frame[i].depth_m : nan);
@@ -269,6 +299,7 @@ cv::Mat draw_report(const GazeLog& log, const GazeSummary& s) {
   }
   std::vector<viz::Series> depths{depth};
   if (!true_depth.x.empty()) depths.push_back(true_depth);
+  depths.push_back(focused);
   viz::PlotOptions depth_panel = panel("depth from the baseline", "t [s]", "m");
   depth_panel.y_from_zero = true;
   const cv::Mat c = viz::plot_lines(depths, depth_panel);

@@ -46,6 +46,8 @@ struct GazeFrame {
   double focus_dioptre = 0.0;
   bool cross_check_flagged = false;
   bool head_known = false;
+  /// The lens as the head state has it (the status' focus and aperture are the commands).
+  double lens_zoom_mm = 0.0, lens_focus_dioptre = 0.0, lens_f_number = 0.0;
   Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_world_right = Eigen::Isometry3d::Identity();
   bool cameras_known = false;
@@ -70,6 +72,12 @@ struct FrameTruth {
   double depth_m = 0.0;      ///< of point_m, from the baseline along the neck axis
 };
 
+/// The circle of confusion [px] a target may be blurred by and still count as in focus: one
+/// pixel, below which the sensor cannot tell.
+inline constexpr double kFocusCirclePx = 1.0;
+/// Focus is scored from this long after the fixation on [s] (the lens moves at 1.2 dpt/s).
+inline constexpr double kFocusSettleS = 1.0;
+
 struct GazeSummary {
   size_t frames = 0;
   size_t bad_frames = 0;
@@ -91,6 +99,14 @@ struct GazeSummary {
   double max_depth_error = 0;       ///< relative
   double mean_depth_error = 0;
   double p95_depth_error = 0;
+  /// Focus (the lens of common/world/thin_lens.hpp with the head state's zoom, aperture and
+  /// focus, the pixel pitch zoom / fx): on-target pursuit frames from 1 s after the fixation
+  /// on, whether the target point's distance along the left optical axis lies in the depth of
+  /// field for a circle of confusion of kFocusCirclePx, and the focus error |1/s − 1/z| [dpt].
+  size_t focus_frames = 0;
+  size_t focus_in_field_frames = 0;
+  double max_focus_error_dpt = 0;
+  double p95_focus_error_dpt = 0;
   size_t transitions = 0;
   size_t cross_check_flags = 0;
   std::string final_state;

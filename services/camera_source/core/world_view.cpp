@@ -14,8 +14,8 @@ bool WorldView::render(const Eigen::Isometry3d& T_world_ref, double t_s, cv::Mat
 }
 
 bool WorldView::render_camera(const Eigen::Isometry3d& T_world_camera, const world::PinholeCamera& camera,
-                              double t_s, cv::Mat& bgr, std::string* error) {
-  const world::Status st = renderer_->render(T_world_camera, camera, t_s, bgr);
+                              double t_s, cv::Mat& bgr, std::string* error, cv::Mat* depth_m) {
+  const world::Status st = renderer_->render(T_world_camera, camera, t_s, bgr, depth_m);
   if (st == world::Status::kOk) return true;
   if (error != nullptr) *error = "cannot render: " + std::string(world::to_string(st));
   return false;

@@ -36,11 +36,13 @@ class WorldView {
   /// (NaN, not a rotation), leaving `bgr` as it was.
   bool render(const Eigen::Isometry3d& T_world_ref, double t_s, cv::Mat& bgr, std::string* error);
   /// As render(), from a camera pose given in the world and other intrinsics (an eye of the
-  /// head, whose pose and zoom change every frame).
+  /// head, whose pose and zoom change every frame), and the depth along the optical axis into
+  /// *depth_m when it is not null (CV_32FC1, +inf for sky; world/renderer.hpp).
   bool render_camera(const Eigen::Isometry3d& T_world_camera, const world::PinholeCamera& camera, double t_s,
-                     cv::Mat& bgr, std::string* error);
+                     cv::Mat& bgr, std::string* error, cv::Mat* depth_m = nullptr);
   [[nodiscard]] const world::PinholeCamera& camera() const { return camera_; }
   [[nodiscard]] const world::World& world() const { return *world_; }
+  [[nodiscard]] world::Renderer& renderer() { return *renderer_; }
 
  private:
   WorldViewParams params_;

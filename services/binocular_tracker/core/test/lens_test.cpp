@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "common/core/error.hpp"
 #include "services/binocular_tracker/core/lens.hpp"
 
@@ -140,6 +142,63 @@ double climb(ApertureClimber& c, double start, double peak, int max_steps, int* 
     a = c.step(a, variance_at(a, peak));  // the lens reaches each target before the next image
   }
   return a;
+}
+
+TEST(Tenengrad, GrowsWithSharpnessAndIgnoresWeakGradients) {
+  // A vertical step of 100 grey levels: Sobel Gx = 4 · 100 / 2 per side... every pixel next to
+  // the edge has |G| = 400 (3x3 Sobel of a unit step: 1 + 2 + 1 = 4 per grey level).
+  cv::Mat step(20, 20, CV_8UC1, cv::Scalar(50));
+  step(cv::Rect(10, 0, 10, 20)).setTo(150);
+  const Scalar sharp = tenengrad(step);
+  ASSERT_TRUE(sharp.ok());
+  // Two columns (either side of the edge) of |G|² = 400², over 400 pixels.
+  EXPECT_NEAR(sharp.value, 2.0 * 20.0 * 400.0 * 400.0 / 400.0, 1e-6);
+  cv::Mat blurred;
+  cv::GaussianBlur(step, blurred, cv::Size(7, 7), 1.5);
+  EXPECT_LT(tenengrad(blurred).value, 0.5 * sharp.value);
+  // Weak gradients (noise) are not counted above the threshold.
+  cv::Mat noise(20, 20, CV_8UC1);
+  cv::randu(noise, 100, 104);
+  EXPECT_GT(tenengrad(noise).value, 0.0);
+  EXPECT_EQ(tenengrad(noise, {}, 40.0).value, 0.0);
+  EXPECT_NEAR(tenengrad(step, {}, 40.0).value, sharp.value, 1e-6);
+  // A roi sees only its part; bad input.
+  EXPECT_EQ(tenengrad(step, cv::Rect(0, 0, 8, 20)).value, 0.0);
+  EXPECT_EQ(tenengrad(step, cv::Rect(15, 0, 10, 20)).status, Status::kSizeMismatch);
+  EXPECT_EQ(tenengrad(step, cv::Rect(0, 0, 2, 2)).status, Status::kSizeMismatch);
+  EXPECT_NE(tenengrad(cv::Mat()).status, Status::kOk);
+  EXPECT_EQ(tenengrad(step, {}, std::nan("")).status, Status::kNonFinite);
+}
+
+TEST(FibonacciSearch, BracketsTheMaximumWithTheFibonacciRatio) {
+  for (const double peak : {0.0, 0.137, 0.5, 0.81, 1.0}) {
+    FibonacciSearch s(0.0, 1.0, 20);
+    while (!s.done()) s.report(-std::fabs(s.next() - peak));  // unimodal, a kink at the peak
+    EXPECT_EQ(s.evaluations(), 20);
+    // F_21 = 17711 (F_0 = F_1 = 1): the bracket 2 / 17711 wide, holding the peak.
+    EXPECT_NEAR(s.upper() - s.lower(), 2.0 / 17711.0, 1e-9) << peak;
+    EXPECT_LE(s.lower(), peak + 1e-12);
+    EXPECT_GE(s.upper(), peak - 1e-12);
+    EXPECT_NEAR(s.best(), peak, 2.0 / 17711.0) << peak;
+    const double kept = s.best();
+    s.report(1e9);  // ignored once done
+    EXPECT_EQ(s.best(), kept);
+  }
+  // Three evaluations: 2/5 of the range.
+  FibonacciSearch three(2.0, 7.0, 3);
+  EXPECT_DOUBLE_EQ(three.next(), 4.0);  // 2 + 2/5 · 5
+  while (!three.done()) three.report(-(three.next() - 6.0) * (three.next() - 6.0));
+  EXPECT_EQ(three.evaluations(), 3);
+  EXPECT_NEAR(three.upper() - three.lower(), 2.0, 1e-12);
+  EXPECT_LE(three.lower(), 6.0);
+  EXPECT_GE(three.upper(), 6.0);
+  // A NaN counts as the smallest value; bad construction throws.
+  FibonacciSearch nan_left(0.0, 1.0, 10);
+  while (!nan_left.done()) nan_left.report(nan_left.next() < 0.5 ? std::nan("") : 1.0 - nan_left.next());
+  EXPECT_GE(nan_left.best(), 0.5);
+  EXPECT_THROW(FibonacciSearch(1.0, 1.0, 10), Error);
+  EXPECT_THROW(FibonacciSearch(0.0, 1.0, 2), Error);
+  EXPECT_THROW(FibonacciSearch(0.0, std::nan(""), 10), Error);
 }
 
 TEST(ApertureClimber, ConvergesOnTheVarianceMaximum) {

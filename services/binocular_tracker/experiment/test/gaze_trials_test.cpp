@@ -131,7 +131,19 @@ TEST(GazeTrials, TheVerdictsAreTheIssuesTargets) {
   TrialResult failed;
   failed.failure = "launch";
   const TrialVerdict none = judge(failed);
-  EXPECT_FALSE(none.fixated_in_time || none.pursuit_ok || none.losses_ok || none.depth_ok);
+  EXPECT_FALSE(none.fixated_in_time || none.pursuit_ok || none.losses_ok || none.depth_ok || none.focus_ok);
+  // Accommodation: the target in the depth of field in >= 95 % of the focus frames.
+  TrialResult focused = ran_with(0.4, 3.0, 8.0, 0, 100, 0, 0.02);
+  focused.summary.focus_frames = 100;
+  focused.summary.focus_in_field_frames = 95;
+  EXPECT_TRUE(judge(focused).focus_ok);
+  EXPECT_DOUBLE_EQ(in_focus_share(focused.summary), 0.95);
+  focused.summary.focus_in_field_frames = 94;
+  EXPECT_FALSE(judge(focused).focus_ok);
+  focused.summary.focus_frames = 0;  // no such frame: nothing to hold against it
+  EXPECT_TRUE(judge(focused).focus_ok);
+  focused.summary.fixated_s = -1;
+  EXPECT_FALSE(judge(focused).focus_ok);
 }
 
 TEST(GazeTrials, TheTableCountsTheTargetsAndTheSheetHasATilePerRun) {
@@ -145,6 +157,8 @@ TEST(GazeTrials, TheTableCountsTheTargetsAndTheSheetHasATilePerRun) {
   const std::string md = format_table_markdown(results);
   EXPECT_NE(md.find("F fixated within 0.5 s of the first intrusion: 1/3 (33 %)"), std::string::npos) << md;
   EXPECT_NE(md.find("run failed: the launch exited with 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("| in focus % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("- A fixated, the target within the lens' depth of field"), std::string::npos) << md;
   const std::string csv = format_table_csv(results);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
   const cv::Mat sheet = draw_sheet(results, {cv::Mat(300, 400, CV_8UC3, cv::Scalar::all(128)), cv::Mat(), cv::Mat()}, 2, 200);

@@ -4,3 +4,9 @@ argus_add_gtest(NAME gaze_closed_loop_test
   SOURCES gaze_closed_loop_test.cpp
   LIBS gaze_closed_loop
   LABELS unit)
+
+# The lens calibration of seed 001 §3.2 (sharpness search through the thin lens).
+argus_add_gtest(NAME lens_calibration_test
+  SOURCES lens_calibration_test.cpp
+  LIBS gaze_lens_calibration
+  LABELS unit)
