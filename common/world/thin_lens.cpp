@@ -13,7 +13,9 @@
 namespace argus::world {
 namespace {
 
-/// σ of the blur levels [px]: 0 = the sharp frame; 8 px = a 32 px circle. A pixel between two
+static_assert(kMaxBlurPx == 32.0, "the last blur level is a 32 px circle");
+
+/// σ of the blur levels [px]: 0 = the sharp frame; 8 px = a 32 px circle (kMaxBlurPx). A pixel between two
 /// levels takes the mixture of both whose second moment is its own σ²: weight
 /// (σ² − σ_k²) / (σ_{k+1}² − σ_k²) on the upper one.
 constexpr std::array<double, 7> kLevelSigma{0.0, 0.5, 1.0, 2.0, 3.0, 4.5, 8.0};
@@ -76,14 +78,16 @@ double exposure_gain(double reference_f_number, double f_number, double brightne
 }
 
 void validate(const DefocusParams& params) {
-  if (!(params.max_blur_px > 0.0) || !std::isfinite(params.max_blur_px)) {
-    throw usage_error("DefocusParams.max_blur_px: must be > 0");
+  if (!(params.max_blur_px > 0.0) || !(params.max_blur_px <= kMaxBlurPx)) {
+    throw usage_error("DefocusParams.max_blur_px: must be in (0, " + std::to_string(static_cast<int>(kMaxBlurPx)) +
+                      "] px");
   }
 }
 
 Defocus::Defocus(const DefocusParams& params) : params_(params) { validate(params); }
 
 Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLens& lens, cv::Mat& out) {
+  last_max_blur_px_ = 0.0;
   if (sharp.empty() || sharp.type() != CV_8UC3 || depth_m.type() != CV_32FC1 || depth_m.size() != sharp.size()) {
     return Status::kBadImageSize;
   }
@@ -93,7 +97,7 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
   // σ per pixel from its depth, eq. (1), σ = c / 4, clipped, quantised to 1/kSigmaSteps px.
   const double Av = aperture_times_image_distance_mm2(lens);
   const double sigma_per_dpt = Av * 1e-3 / lens.pixel_pitch_mm / 4.0;
-  const int q_max = static_cast<int>(std::floor(std::min(params_.max_blur_px / 4.0, kLevelSigma.back()) * kSigmaSteps));
+  const int q_max = static_cast<int>(std::floor(params_.max_blur_px / 4.0 * kSigmaSteps));
   const auto q_scale = static_cast<float>(sigma_per_dpt * kSigmaSteps);
   const auto focus = static_cast<float>(lens.focus_dioptre);
   const auto q_cap = static_cast<float>(q_max);
@@ -142,6 +146,7 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
       ++b.lower;
       b.weight = 0;
     }
+    b.upper = static_cast<uint8_t>(b.weight != 0 ? b.lower + 1 : b.lower);
   }
   std::array<bool, kLevelSigma.size()> used{};
   const Blend& b_low = lut_[q_low];
@@ -149,8 +154,8 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
   for (std::size_t k = b_low.lower; k <= b_top.lower + (b_top.weight != 0 ? 1U : 0U); ++k) used[k] = true;
   // The levels, each blurred from the one below it (Gaussians compose: σ² add), so that each
   // takes a small kernel: at full resolution for the small σ; the large ones at half resolution
-  // (pyrDown, its 5-tap kernel a σ of 1 px, later bilinear back up, a σ² of about 2/3 px²;
-  // σ_half = sqrt(σ² − 1 − 2/3) / 2): a quarter of the work, and a large blur has nothing a
+  // (pyrDown and pyrUp, whose 5-tap kernels sample the same grid and add a σ² of 1 px² each;
+  // σ_half = sqrt(σ² − 2) / 2): a quarter of the work, and a large blur has nothing a
   // half-resolution image lacks.
   levels_.resize(kLevelSigma.size());
   const auto blur = [](const cv::Mat& in, cv::Mat& result, double sg) {
@@ -169,7 +174,7 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
       below_sigma = sg;
       continue;
     }
-    const double sh = std::sqrt(sg * sg - 1.0 - 2.0 / 3.0) / 2.0;
+    const double sh = std::sqrt(sg * sg - 2.0) / 2.0;
     if (half_sigma < 0.0) {
       cv::pyrDown(sharp, half_, cv::Size((sharp.cols + 1) / 2, (sharp.rows + 1) / 2), cv::BORDER_REFLECT_101);
       half_sigma = 0.0;
@@ -177,7 +182,7 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
     blur(half_, half_blurred_, std::sqrt(sh * sh - half_sigma * half_sigma));
     cv::swap(half_, half_blurred_);
     half_sigma = sh;
-    cv::resize(half_, levels_[k], sharp.size(), 0, 0, cv::INTER_LINEAR);
+    cv::pyrUp(half_, levels_[k], sharp.size(), cv::BORDER_REFLECT_101);
   }
   // Each pixel blends the two levels around its σ.
   out.create(sharp.size(), CV_8UC3);
@@ -190,15 +195,9 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
     const uint16_t* q = sigma_q_.ptr<uint16_t>(j);
     uint8_t* o = out.ptr<uint8_t>(j);
     for (int i = 0; i < W; ++i) {
-      const Blend b = lut[q[i]];
+      const Blend b = lut[q[i]];  // (no branch: a weight of 0 blends the level with itself)
       const uint8_t* lo = row[b.lower] + 3 * i;
-      if (b.weight == 0) {
-        o[3 * i] = lo[0];
-        o[3 * i + 1] = lo[1];
-        o[3 * i + 2] = lo[2];
-        continue;
-      }
-      const uint8_t* hi = row[b.lower + 1U] + 3 * i;
+      const uint8_t* hi = row[b.upper] + 3 * i;
       const int w = b.weight, v = 256 - w;
       o[3 * i] = static_cast<uint8_t>((lo[0] * v + hi[0] * w + 128) >> 8);
       o[3 * i + 1] = static_cast<uint8_t>((lo[1] * v + hi[1] * w + 128) >> 8);

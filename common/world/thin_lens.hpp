@@ -67,9 +67,13 @@ struct DepthOfField {
 /// the reference is 0 (no exposure model) or N is not a finite positive number.
 [[nodiscard]] double exposure_gain(double reference_f_number, double f_number, double brightness);
 
+/// The largest circle of confusion Defocus draws [px] (its widest Gaussian: σ = 8 px).
+inline constexpr double kMaxBlurPx = 32.0;
+
 struct DefocusParams {
   /// Circles of confusion are clipped at this diameter [px] (a lens focused at 1 m looking at
-  /// the sky would otherwise blur the frame into one colour at a cost without bound). > 0.
+  /// the sky would otherwise blur the frame into one colour at a cost without bound).
+  /// In (0, kMaxBlurPx].
   double max_blur_px = 24.0;
 };
 
@@ -83,17 +87,21 @@ class Defocus {
   explicit Defocus(const DefocusParams& params = {});
 
   /// `sharp` (CV_8UC3, the renderer's pinhole image) and `depth_m` (CV_32FC1 of the same
-  /// size, +inf for sky) → `out` (CV_8UC3, may not alias `sharp`). On a non-kOk status `out`
-  /// is not written: kBadImageSize for an empty image, a wrong type or mismatched sizes,
-  /// otherwise check(lens). A depth that is NaN or not > 0 counts as in focus.
+  /// size, +inf for sky) → `out` (CV_8UC3; may be `sharp` itself: every level is made before
+  /// the first output pixel is written, and each output pixel reads only its own pixel of the
+  /// frame). On a non-kOk status `out` is not written: kBadImageSize for an empty image, a
+  /// wrong type or mismatched sizes, otherwise check(lens). A depth that is NaN or not > 0
+  /// counts as in focus.
   [[nodiscard]] Status apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLens& lens, cv::Mat& out);
 
-  /// The largest circle of confusion [px] of the last apply() (after clipping).
+  /// The largest circle of confusion [px] of the last apply() (after clipping; 0 after a
+  /// refused one).
   [[nodiscard]] double last_max_blur_px() const { return last_max_blur_px_; }
 
  private:
   struct Blend {
     uint8_t lower = 0;    ///< the level below
+    uint8_t upper = 0;    ///< the level above (= lower when the weight is 0)
     uint16_t weight = 0;  ///< of the level above, in 1/256
   };
   DefocusParams params_;

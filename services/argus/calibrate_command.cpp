@@ -2,6 +2,7 @@
 // [--plot FOCUS.png]: seed 001 §3.2's calibration of the head's lens on the simulated eye
 // (services/binocular_tracker/offline/lens_calibration.hpp does the work).
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -73,7 +74,7 @@ int run_lens(const CalibrateOptions& o) {
             << "); worst error of the auto-focus through eq. (20): " << fixed(worst_fit, 4) << " dpt\n";
   std::cout << "eq. (19) of order " << p.order << " fits the rows with a residual of "
             << fixed(100.0 * c.fit.rms_residual, 2) << " cm (rms)\n";
-  const std::string rows = gaze::format_calibration_pbtxt(c, p.order);
+  const std::string rows = gaze::format_calibration_pbtxt(c);
   if (!o.output.empty()) {
     std::ofstream out(o.output);
     if (!(out << rows)) throw runtime_error("cannot write " + o.output);
@@ -86,16 +87,21 @@ int run_lens(const CalibrateOptions& o) {
     for (const double zoom : p.zooms_mm) {
       viz::Series found, truth;
       found.label = fixed(zoom, 1) + " mm: sharpest focus";
+      std::vector<std::pair<double, double>> points;
       for (const auto& r : c.rows) {
-        if (r.zoom_mm != zoom) continue;
-        found.x.push_back(r.distance_m);
-        found.y.push_back(r.focus_dioptre);
+        if (r.zoom_mm == zoom) points.emplace_back(r.distance_m, r.focus_dioptre);
+      }
+      std::sort(points.begin(), points.end());
+      for (const auto& [d, f] : points) {
+        found.x.push_back(d);
+        found.y.push_back(f);
       }
       series.push_back(std::move(found));
     }
     viz::Series ideal;
     ideal.label = "1 / distance (the thin lens)";
-    for (double d = p.distances_m.front(); d <= p.distances_m.back() + 1e-9; d += 0.05) {
+    const auto [nearest, farthest] = std::minmax_element(p.distances_m.begin(), p.distances_m.end());
+    for (double d = *nearest; d <= *farthest + 1e-9; d += 0.05) {
       ideal.x.push_back(d);
       ideal.y.push_back(1.0 / d);
     }
@@ -124,15 +130,21 @@ Command add_calibrate(CLI::App& app) {
   lens->add_option("--camera", o->camera, "The eyes' camera config (synthetic:stereo_head): image size, sensor width")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
-  lens->add_option("--zooms", o->zooms_mm, "Zoom settings [mm] (default 12.5 25 37.5 50 62.5 75)");
-  lens->add_option("--distances", o->distances_m, "Board distances [m] (default 1.25 1.5 2 2.5 3 4 5 6.5 8 10)");
+  lens->add_option("--zooms", o->zooms_mm, "Zoom settings [mm] (default 12.5 25 37.5 50 62.5 75)")
+      ->check(CLI::Range(1.0, 1000.0));
+  lens->add_option("--distances", o->distances_m, "Board distances [m] (default 1.25 1.5 2 2.5 3 4 5 6.5 8 10)")
+      ->check(CLI::Range(0.25, 1000.0));
   lens->add_option("--f-number", o->f_number, "Aperture of the calibration (wide: the sharpest maximum)")
       ->check(CLI::Range(0.5, 64.0))
       ->capture_default_str();
-  lens->add_option("--evaluations", o->evaluations, "Renders per row (Fibonacci: 20 bracket 1/8856 of the range)")
+  lens->add_option("--evaluations", o->evaluations,
+                   "Evaluations of each of a row's two Fibonacci searches, after a coarse scan of 21 renders (20 "
+                   "bracket the focus to 1/8856 of the scan's step)")
       ->check(CLI::Range(3, 60))
       ->capture_default_str();
-  lens->add_option("--order", o->order, "Order of the polynomial of eq. (19)")->check(CLI::Range(0, 8))->capture_default_str();
+  lens->add_option("--order", o->order, "Order of the polynomial of eq. (19) (the gaze config takes 1-8)")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
   lens->add_option("-o,--output", o->output, "Write the config rows here (default: print them)");
   lens->add_option("--plot", o->plot, "Picture of the sharpest focus against the distance, per zoom (PNG)");
   return [o, lens]() -> int { return lens->parsed() ? run_lens(*o) : -1; };

@@ -215,7 +215,7 @@ int run_experiment(ExperimentOptions o) {
                 << ", error p95 " << fixed(s.p95_on_target_error_px, 2) << " max " << fixed(s.max_on_target_error_px, 2)
                 << " px, off target " << s.off_target_frames << "/" << s.truth_frames << ", losses " << s.losses
                 << ", depth p95 " << fixed(100.0 * s.p95_depth_error, 2) << " %, in focus "
-                << fixed(100.0 * ge::in_focus_share(s), 0) << " % -> " << (v.fixated_in_time ? "F" : "-")
+                << (s.focus_frames > 0 ? fixed(100.0 * ge::in_focus_share(s), 0) + " %" : std::string("-")) << " -> " << (v.fixated_in_time ? "F" : "-")
                 << (v.pursuit_ok ? "P" : "-") << (v.losses_ok ? "L" : "-") << (v.depth_ok ? "D" : "-")
                 << (v.focus_ok ? "A" : "-");
     }

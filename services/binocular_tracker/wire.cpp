@@ -50,8 +50,7 @@ dynamics::HeadState from_msg(const msg::HeadState& m) {
   }
   s.lens.zoom_mm = m.zoom_mm();
   // focus_m = focus_distance_m(dioptre): +inf at 0 dpt. A NaN stays NaN (the core refuses it).
-  const double f = m.focus_m();
-  s.lens.focus_dioptre = std::isinf(f) || f == 0.0 ? 0.0 : 1.0 / f;
+  s.lens.focus_dioptre = dynamics::focus_dioptre_of_distance(m.focus_m());
   s.lens.aperture_f_number = m.aperture_f();
   return s;
 }

@@ -18,7 +18,7 @@ argus_warnings(camera_source_sources)
 
 # The DDS node around them.
 add_library(camera_source_node STATIC node.cpp)
-target_link_libraries(camera_source_node PUBLIC camera_source_sources argus_app argus_convert argus_dds)
+target_link_libraries(camera_source_node PUBLIC camera_source_sources argus_app argus_convert argus_dds dynamics_core)
 argus_warnings(camera_source_node)
 
 add_executable(argus-camera main.cpp)

@@ -11,6 +11,7 @@
 #include "common/core/time.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/topics.hpp"
+#include "services/vehicle_dynamics/core/head_plant.hpp"
 
 namespace argus::camera {
 
@@ -262,7 +263,7 @@ bool CameraNode::next_driven(DrivenViews& v) {
     // non-positive setting makes a frame the renderer or the lens refuses (a failed frame).
     v.lens.zoom_mm = head.zoom_mm();
     v.lens.aperture_f_number = head.aperture_f();
-    v.lens.focus_dioptre = std::isinf(head.focus_m()) ? 0.0 : 1.0 / head.focus_m();
+    v.lens.focus_dioptre = dynamics::focus_dioptre_of_distance(head.focus_m());
     v.pinhole[0] = v.pinhole[1] = eye_camera(eyes_->optics(), v.lens.zoom_mm);
     return true;
   }

@@ -79,8 +79,8 @@ TEST(ThinLens, InvalidLensesAreRefused) {
   EXPECT_EQ(blur_circle_px(l, 2.0), 0.0);
   l = lens_at(-0.1);
   EXPECT_EQ(check(l), Status::kInvalidArgument);
-  l = lens_at(40.0);  // focused at 25 mm, on the focal plane
-  EXPECT_EQ(check(l), Status::kInvalidArgument);
+  EXPECT_EQ(check(lens_at(41.0)), Status::kInvalidArgument);  // focused inside the focal length
+  EXPECT_EQ(check(lens_at(39.0)), Status::kOk);              // 25.6 mm away: a real image
   EXPECT_EQ(depth_of_field(lens_at(0.2), 0.0).far_m, 0.0);
 }
 
@@ -144,6 +144,51 @@ TEST(Defocus, IsDeterministicAndClipsTheCircle) {
   EXPECT_DOUBLE_EQ(clipped.last_max_blur_px(), 2.0);
   EXPECT_GT(laplacian_energy(ob, cv::Rect(8, 8, 48, 32)), laplacian_energy(oa, cv::Rect(8, 8, 48, 32)));
   EXPECT_THROW(Defocus(DefocusParams{.max_blur_px = 0.0}), std::exception);
+  EXPECT_THROW(Defocus(DefocusParams{.max_blur_px = 33.0}), std::exception);  // beyond the widest level
+}
+
+TEST(Defocus, TheBlurHasTheCirclesSecondMomentAndDoesNotShiftTheImage) {
+  // A vertical edge (dark to bright between columns 47 and 48) at one depth: the derivative of
+  // the blurred edge's row profile is the blur's horizontal marginal, whose variance must be
+  // σ² = (c / 4)² and whose centroid the edge's place. For σ from the finest level to the
+  // half-resolution ones.
+  cv::Mat sharp(64, 96, CV_8UC3, cv::Scalar::all(20));
+  sharp(cv::Rect(48, 0, 48, 64)).setTo(cv::Scalar::all(230));
+  Defocus defocus(DefocusParams{.max_blur_px = 32.0});
+  const ThinLens lens = lens_at(0.0, 1.2);  // focused at infinity: c = A f / z
+  const double c_at_1m = blur_circle_px(lens, 1.0);
+  for (const double sigma : {0.3, 0.75, 1.5, 2.5, 5.0}) {
+    const double depth = c_at_1m / (4.0 * sigma);
+    const cv::Mat depth_m(sharp.size(), CV_32FC1, cv::Scalar(depth));
+    cv::Mat out;
+    ASSERT_EQ(defocus.apply(sharp, depth_m, lens, out), Status::kOk);
+    cv::Mat grey, profile;
+    cv::cvtColor(out, grey, cv::COLOR_BGR2GRAY);
+    cv::reduce(grey, profile, 0, cv::REDUCE_AVG, CV_64F);
+    double mass = 0.0, first = 0.0, second = 0.0;
+    for (int i = 0; i + 1 < profile.cols; ++i) {
+      const double d = profile.at<double>(0, i + 1) - profile.at<double>(0, i);
+      const double x = i + 0.5;
+      mass += d;
+      first += d * x;
+      second += d * x * x;
+    }
+    const double centroid = first / mass;
+    const double measured = std::sqrt(std::max(0.0, second / mass - centroid * centroid));
+    EXPECT_NEAR(centroid, 47.5, 0.05) << "sigma " << sigma;
+    EXPECT_NEAR(measured, sigma, 0.1 * sigma + 0.05) << "sigma " << sigma;
+    EXPECT_NEAR(mass, 210.0, 1.0) << "sigma " << sigma;  // the edge's height is kept
+  }
+}
+
+TEST(Defocus, WorksInPlace) {
+  const cv::Mat sharp = checkerboard(64, 48);
+  const cv::Mat depth(sharp.size(), CV_32FC1, cv::Scalar(1.5));
+  Defocus defocus;
+  cv::Mat expected, in_place = sharp.clone();
+  ASSERT_EQ(defocus.apply(sharp, depth, lens_at(0.0, 1.2), expected), Status::kOk);
+  ASSERT_EQ(defocus.apply(in_place, depth, lens_at(0.0, 1.2), in_place), Status::kOk);
+  EXPECT_EQ(cv::norm(in_place, expected, cv::NORM_INF), 0.0);
 }
 
 TEST(Defocus, BadInputLeavesTheOutputAlone) {
@@ -157,6 +202,7 @@ TEST(Defocus, BadInputLeavesTheOutputAlone) {
             Status::kNonFinite);
   EXPECT_EQ(out.rows, 4);
   EXPECT_EQ(out.at<cv::Vec3b>(0, 0), cv::Vec3b(7, 7, 7));
+  EXPECT_EQ(defocus.last_max_blur_px(), 0.0);
 }
 
 }  // namespace

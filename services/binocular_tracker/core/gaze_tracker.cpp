@@ -196,11 +196,10 @@ void GazeTracker::start_saccade(const SaccadePlan& plan, const dynamics::HeadSta
   // the aim is known now, and the lens (1.2 dpt/s) moves while the head does. The ranges from
   // the eyes where they are now (they move by centimetres in a saccade; the field is metres deep).
   const kinematics::EyePoses eyes = kinematics::eye_poses(setup_.geometry, head_angles(head));
-  VergenceDepth aim;
+  VergenceDepth aim;  // auto_focus reads the two lens-target ranges of eq. (22) only
   aim.status = Status::kOk;
   aim.left_range_m = (plan.aim_world - eyes.T_world_left_camera.translation()).norm();
   aim.right_range_m = (plan.aim_world - eyes.T_world_right_camera.translation()).norm();
-  aim.depth_m = 0.5 * (aim.left_range_m + aim.right_range_m);
   const FocusTargets ft = auto_focus(setup_.focus_depth_model, aim, setup_.tracker.zoom_mm, setup_.gaze.auto_focus);
   if (ft.status == Status::kOk || ft.status == Status::kOutOfRange) focus_target_ = 0.5 * (ft.left + ft.right);
 }

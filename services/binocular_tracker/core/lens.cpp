@@ -293,6 +293,7 @@ Scalar tenengrad(const cv::Mat& image, const cv::Rect& roi, double threshold) {
   const cv::Rect r = roi.empty() ? whole : roi;
   if ((r & whole) != r || r.width < 3 || r.height < 3) return {Status::kSizeMismatch, 0.0};
   if (!std::isfinite(threshold)) return {Status::kNonFinite, 0.0};
+  if (threshold < 0.0) return {Status::kOutOfRange, 0.0};
   const cv::Mat grey = vision::to_gray_f32(image(r), "focus image");
   cv::Mat gx, gy;
   cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);

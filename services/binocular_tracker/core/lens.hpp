@@ -125,16 +125,18 @@ struct FocusTargets {
 /// The Tenengrad focus criterion: the mean over `roi` (empty: the whole image) of the squared
 /// Sobel gradient magnitude Gx² + Gy² of the grey image (8-bit grey levels, 3x3 Sobel), each
 /// pixel counted only where the magnitude exceeds `threshold` (noise is not sharpness; 0
-/// counts every pixel). Larger = sharper. Errors as grey_variance; kSizeMismatch also for a roi
-/// smaller than 3x3.
+/// counts every pixel; kOutOfRange below 0). Larger = sharper. Errors as grey_variance;
+/// kSizeMismatch also for a roi smaller than 3x3. The roi is cut out first: pixels outside it
+/// do not count.
 [[nodiscard]] Scalar tenengrad(const cv::Mat& image, const cv::Rect& roi = {}, double threshold = 0.0);
 
 /// Fibonacci search (Kiefer 1953) for the maximum of a unimodal function on [lo, hi], one
 /// evaluation at a time so that each can be a lens move and a frame: ask next(), measure
 /// there, report(). After E evaluations the maximum is bracketed in [lower(), upper()] of
-/// width 2 (hi − lo) / F_{E+1} (F_0 = F_1 = 1, F_2 = 2, ...; E = 20: 1/8856 of the range):
-/// the fewest evaluations for a given final bracket of any search that compares values only.
-/// Not for a function with several maxima (it finds one of them). A flat top (equal values:
+/// width 2 (hi − lo) / F_{E+1} (F_0 = F_1 = 1, F_2 = 2, ...; E = 20: 1/8856 of the range).
+/// (Kiefer's optimal search ends with one more point an ε beside the last one, for about
+/// (hi − lo) / F_E; that point adds nothing when the function is flat near its top, as an
+/// 8-bit image's sharpness is.) Not for a function with several maxima (it finds one of them). A flat top (equal values:
 /// an image whose blur is below what 8 bits show) is left on the side `ties` says, so that
 /// two searches, one each way, find its two ends.
 class FibonacciSearch {

@@ -147,7 +147,8 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
   initial.joints[1].position_rad = params.initial_tilt_rad;
   initial.lens.zoom_mm = setup.tracker.zoom_mm;
   initial.lens.focus_dioptre = 0.2;
-  initial.lens.aperture_f_number = params.eyes.reference_f_number;
+  // The lens opens at the exposure's reference (f/4 without an exposure model).
+  initial.lens.aperture_f_number = params.eyes.reference_f_number > 0.0 ? params.eyes.reference_f_number : 4.0;
   dynamics::HeadPlant plant(params.head, initial);
 
   GazeLoopResult result;
@@ -169,7 +170,10 @@ GazeLoopResult run_gaze_closed_loop(const GazeLoopParams& params, const GazeLoop
     for (int e = 0; e < 2; ++e) {
       const Eigen::Isometry3d& T = e == 0 ? poses.T_world_left_camera : poses.T_world_right_camera;
       const world::Status s = eyes.render(renderer, T, lens, t, shown[e]);
-      if (s != world::Status::kOk) throw usage_error("GazeLoop: a frame could not be rendered");
+      if (s != world::Status::kOk) {
+        throw usage_error("GazeLoop: the eyes cannot be rendered at t = " + std::to_string(t) +
+                          " s: " + std::string(world::to_string(s)) + " (check the head's lens ranges and the eye optics)");
+      }
     }
     // The walker, truth.
     (void)w.people_at(t, movers);

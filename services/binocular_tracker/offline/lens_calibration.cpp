@@ -32,7 +32,7 @@ void validate(const LensCalibrationParams& p) {
   if (!(p.f_number > 0.0) || !std::isfinite(p.f_number)) fail("f_number", "must be > 0");
   if (p.evaluations < 3 || p.evaluations > FibonacciSearch::kMaxEvaluations) fail("evaluations", "must be in [3, 60]");
   if (p.coarse_samples < 3 || p.coarse_samples > 1000) fail("coarse_samples", "must be in [3, 1000]");
-  if (p.order < 0 || p.order > BivariatePolynomial::kMaxOrder) fail("order", "must be in [0, 8]");
+  if (p.order < 1 || p.order > BivariatePolynomial::kMaxOrder) fail("order", "must be in [1, 8] (as the gaze config)");
   if (!(p.centre_fraction > 0.0) || p.centre_fraction > 1.0) fail("centre_fraction", "must be in (0, 1]");
 }
 
@@ -115,11 +115,13 @@ LensCalibration calibrate_lens(const LensCalibrationParams& params) {
       out.table.push_back({row.focus_dioptre, zoom, distance});
     }
   }
+  out.order = params.order;
   out.fit = fit_bivariate_polynomial(params.order, out.table);
   return out;
 }
 
-std::string format_calibration_pbtxt(const LensCalibration& calibration, int order) {
+std::string format_calibration_pbtxt(const LensCalibration& calibration) {
+  const int order = calibration.order;
   std::ostringstream o;
   o << "# seed 001 §3.2: the sharpest focus (Fibonacci search of the Tenengrad) of a board at each distance and\n"
     << "# zoom; eq. (19) of order " << order << " fits it with a residual of "

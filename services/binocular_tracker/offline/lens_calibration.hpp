@@ -62,7 +62,8 @@ struct LensCalibrationRow {
 struct LensCalibration {
   std::vector<LensCalibrationRow> rows;
   std::vector<LensSample> table;  ///< the rows as eq. (20) samples (focus, zoom, distance)
-  PolynomialFit fit;              ///< eq. (19) of params.order over the table
+  int order = 0;                  ///< params.order
+  PolynomialFit fit;              ///< eq. (19) of that order over the table
   int renders = 0;                ///< images rendered
 };
 
@@ -73,6 +74,6 @@ struct LensCalibration {
 /// The rows in the text format of the gaze config (binocular_tracker.proto `Lens`):
 /// `calibration { focus_dioptre: … zoom_mm: … distance_m: … }`, one per line, with a comment
 /// line giving the fit's residual.
-[[nodiscard]] std::string format_calibration_pbtxt(const LensCalibration& calibration, int order);
+[[nodiscard]] std::string format_calibration_pbtxt(const LensCalibration& calibration);
 
 }  // namespace argus::gaze

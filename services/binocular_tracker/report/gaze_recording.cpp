@@ -1,6 +1,5 @@
 #include "services/binocular_tracker/report/gaze_recording.hpp"
 
-#include <cmath>
 #include <map>
 
 #include "argus/msg/gazePubSubTypes.h"
@@ -11,6 +10,7 @@
 #include "common/core/time.hpp"
 #include "common/dds/cdr_decode.hpp"
 #include "common/record/mcap_reader.hpp"
+#include "services/vehicle_dynamics/core/head_plant.hpp"
 #include "services/binocular_tracker/wire.hpp"
 
 namespace argus::gaze::report {
@@ -73,7 +73,7 @@ GazeLog read_gaze_recording(const std::string& path, const GazeTopics& o, GazeRe
       f.head_known = true;
       f.lens_zoom_mm = h->second.zoom_mm();
       f.lens_f_number = h->second.aperture_f();
-      f.lens_focus_dioptre = std::isinf(h->second.focus_m()) ? 0.0 : 1.0 / h->second.focus_m();
+      f.lens_focus_dioptre = dynamics::focus_dioptre_of_distance(h->second.focus_m());
       f.T_world_left = convert::from_msg(h->second.T_world_left_camera());
       f.T_world_right = convert::from_msg(h->second.T_world_right_camera());
       if (!log.head_base_m.allFinite()) log.head_base_m = 0.5 * (f.T_world_left.translation() + f.T_world_right.translation());

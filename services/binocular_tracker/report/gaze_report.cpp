@@ -282,8 +282,8 @@ cv::Mat draw_report(const GazeLog& log, const GazeSummary& s) {
   // 3. Depth.
   viz::Series depth = series("estimated D", cv::Scalar{40, 40, 220});
   viz::Series true_depth = series("true D", cv::Scalar{60, 160, 60});
-  // The lens' focused distance (head state), while tracking and nearer than twice the depth
-  // axis would reach (infinity has no place on it).
+  // The lens' focused distance (head state), while tracking and nearer than 20 m (infinity
+  // has no place on the depth axis).
   viz::Series focused = series("focused at (lens)", cv::Scalar{200, 120, 30}, 1);
   for (size_t i = 0; i < log.frames.size(); ++i) {
     const GazeFrame& f = log.frames[i];

@@ -100,8 +100,8 @@ struct GazeSummary {
   double mean_depth_error = 0;
   double p95_depth_error = 0;
   /// Focus (the lens of common/world/thin_lens.hpp with the head state's zoom, aperture and
-  /// focus, the pixel pitch zoom / fx): on-target pursuit frames from 1 s after the fixation
-  /// on, whether the target point's distance along the left optical axis lies in the depth of
+  /// focus, the pixel pitch zoom / fx): on-target pursuit frames from 1 s after the first
+  /// fixation on (kFocusSettleS after fixated_s), whether the target point's distance along the left optical axis lies in the depth of
   /// field for a circle of confusion of kFocusCirclePx, and the focus error |1/s − 1/z| [dpt].
   size_t focus_frames = 0;
   size_t focus_in_field_frames = 0;

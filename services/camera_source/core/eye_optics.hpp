@@ -6,7 +6,9 @@
 //    the aperture control of seed 001 §3.1 climbs),
 //  - focus, zoom and aperture → defocus through a thin lens (common/world/thin_lens.hpp), when
 //    on: the lens of seed 001 §3 that the auto-focus sets.
-// Pure (given the renderer), deterministic.
+// Pure (given the renderer), deterministic. Not modelled: focus breathing (the field of view
+// stays f / pitch while the thin lens images at v(s) = f / (1 − f/s), 8 % further at 75 mm
+// focused at 1 m), lens distortion and vignetting.
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>

@@ -94,12 +94,30 @@ TEST(EyeRenderer, ExposureComesAfterTheBlurAndBadSettingsAreRefused) {
   o.defocus = world::DefocusParams{};
   o.reference_f_number = 4.0;
   EyeRenderer eye(o);
+  // f/1.5 gains (4 / 1.5)² = 7.1: the bright sky saturates. Light goes through the lens first,
+  // then the sensor saturates: the frame is the blurred pinhole frame, exposed. (Saturating
+  // first and blurring after would give soft, grey-capped highlights: a different image.)
+  const EyeLens lens{.zoom_mm = 25.0, .focus_dioptre = 1.0, .aperture_f_number = 1.5};
+  cv::Mat frame;
+  ASSERT_EQ(eye.render(p.renderer, p.T, lens, 0.0, frame), world::Status::kOk);
+  cv::Mat pinhole, depth, blurred, expected, other_order;
+  ASSERT_EQ(p.renderer.render(p.T, eye_camera(o, 25.0), 0.0, pinhole, &depth), world::Status::kOk);
+  world::Defocus defocus;
+  ASSERT_EQ(defocus.apply(pinhole, depth, eye_thin_lens(o, lens), blurred), world::Status::kOk);
+  const double gain = eye_exposure_gain(o, 1.5, 0.0);
+  blurred.convertTo(expected, CV_8UC3, gain);
+  EXPECT_EQ(cv::norm(frame, expected, cv::NORM_INF), 0.0);
+  cv::Mat saturated_first;
+  pinhole.convertTo(saturated_first, CV_8UC3, gain);
+  ASSERT_EQ(defocus.apply(saturated_first, depth, eye_thin_lens(o, lens), other_order), world::Status::kOk);
+  EXPECT_GT(cv::norm(frame, other_order, cv::NORM_INF), 10.0);
+  // The f-number sets the light: (4 / 8)² of it at f/8.
   cv::Mat bright, dim;
   ASSERT_EQ(eye.render(p.renderer, p.T, {.zoom_mm = 25.0, .focus_dioptre = 0.2, .aperture_f_number = 8.0}, 0.0, dim),
             world::Status::kOk);
   ASSERT_EQ(eye.render(p.renderer, p.T, {.zoom_mm = 25.0, .focus_dioptre = 0.2, .aperture_f_number = 4.0}, 0.0, bright),
             world::Status::kOk);
-  EXPECT_NEAR(cv::mean(dim)[1], 0.25 * cv::mean(bright)[1], 2.0);  // (4 / 8)² of the light
+  EXPECT_NEAR(cv::mean(dim)[1], 0.25 * cv::mean(bright)[1], 2.0);
   cv::Mat kept = dim.clone();
   EXPECT_EQ(eye.render(p.renderer, p.T, {.zoom_mm = 25.0, .focus_dioptre = std::nan(""), .aperture_f_number = 4.0}, 0.0,
                        dim),

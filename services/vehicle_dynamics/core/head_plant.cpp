@@ -71,6 +71,10 @@ double focus_distance_m(double focus_dioptre) {
   return 1.0 / focus_dioptre;
 }
 
+double focus_dioptre_of_distance(double focus_m) {
+  return std::isinf(focus_m) || focus_m == 0.0 ? 0.0 : 1.0 / focus_m;
+}
+
 void validate(const HeadParams& p) {
   for (int i = 0; i < kHeadJointCount; ++i) {
     const JointLimits& j = p.joints[static_cast<std::size_t>(i)];

@@ -127,6 +127,9 @@ struct HeadState {
 
 /// Focused distance [m] of a focus setting [dpt]; +inf for 0 dpt.
 [[nodiscard]] double focus_distance_m(double focus_dioptre);
+/// The focus setting [dpt] of a focused distance [m] (HeadState.focus_m): the inverse of
+/// focus_distance_m, 0 dpt for +inf and for 0 (an unset field); a NaN stays NaN.
+[[nodiscard]] double focus_dioptre_of_distance(double focus_m);
 
 /// The head plant. Holds the last accepted command; step() moves the joints and lens.
 class HeadPlant {

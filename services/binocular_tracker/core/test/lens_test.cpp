@@ -145,8 +145,8 @@ double climb(ApertureClimber& c, double start, double peak, int max_steps, int* 
 }
 
 TEST(Tenengrad, GrowsWithSharpnessAndIgnoresWeakGradients) {
-  // A vertical step of 100 grey levels: Sobel Gx = 4 · 100 / 2 per side... every pixel next to
-  // the edge has |G| = 400 (3x3 Sobel of a unit step: 1 + 2 + 1 = 4 per grey level).
+  // A vertical step of 100 grey levels: the two columns either side of it have |G| = 400 (the
+  // 3x3 Sobel weighs a column's difference by 1 + 2 + 1 = 4).
   cv::Mat step(20, 20, CV_8UC1, cv::Scalar(50));
   step(cv::Rect(10, 0, 10, 20)).setTo(150);
   const Scalar sharp = tenengrad(step);
@@ -163,11 +163,12 @@ TEST(Tenengrad, GrowsWithSharpnessAndIgnoresWeakGradients) {
   EXPECT_EQ(tenengrad(noise, {}, 40.0).value, 0.0);
   EXPECT_NEAR(tenengrad(step, {}, 40.0).value, sharp.value, 1e-6);
   // A roi sees only its part; bad input.
-  EXPECT_EQ(tenengrad(step, cv::Rect(0, 0, 8, 20)).value, 0.0);
+  EXPECT_EQ(tenengrad(step, cv::Rect(0, 0, 10, 20)).value, 0.0);  // ends at the step: does not see it
   EXPECT_EQ(tenengrad(step, cv::Rect(15, 0, 10, 20)).status, Status::kSizeMismatch);
   EXPECT_EQ(tenengrad(step, cv::Rect(0, 0, 2, 2)).status, Status::kSizeMismatch);
   EXPECT_NE(tenengrad(cv::Mat()).status, Status::kOk);
   EXPECT_EQ(tenengrad(step, {}, std::nan("")).status, Status::kNonFinite);
+  EXPECT_EQ(tenengrad(step, {}, -1.0).status, Status::kOutOfRange);
 }
 
 TEST(FibonacciSearch, BracketsTheMaximumWithTheFibonacciRatio) {

@@ -55,7 +55,7 @@ TEST(LensCalibration, IsDeterministicAndPrintsTheConfigRows) {
   const LensCalibration a = calibrate_lens(p), b = calibrate_lens(p);
   ASSERT_EQ(a.rows.size(), b.rows.size());
   for (size_t i = 0; i < a.rows.size(); ++i) EXPECT_EQ(a.rows[i].focus_dioptre, b.rows[i].focus_dioptre);
-  const std::string text = format_calibration_pbtxt(a, 3);
+  const std::string text = format_calibration_pbtxt(a);
   EXPECT_NE(text.find("lens {"), std::string::npos);
   EXPECT_NE(text.find("calibration { focus_dioptre: "), std::string::npos);
   EXPECT_NE(text.find("distance_m: 5.000"), std::string::npos);
