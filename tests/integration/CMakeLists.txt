@@ -38,6 +38,7 @@ target_compile_definitions(surveillance_integration_test PRIVATE
   OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
 
 argus_add_gtest(NAME gaze_integration_test SOURCES gaze_test.cpp gaze_node_test.cpp experiment_test.cpp
+  calibrate_cli_test.cpp
   LIBS argus_test_support argus_dds argus_msgs argus_config argus_world argus_convert gaze_config LABELS integration)
 add_dependencies(gaze_integration_test argus argus-dynamics argus-camera argus-surveillance argus-gaze argus-record)
 
