@@ -24,6 +24,15 @@ constexpr int kSigmaSteps = 64;
 /// Levels of this σ and more are blurred at half resolution.
 constexpr double kHalfResolutionSigma = 2.0;
 
+/// out[e] = (lo[e] · (256 − w[e]) + hi[e] · w[e] + 128) / 256 over n bytes. `out` may be `lo`
+/// or `hi` (each byte reads only its own index before it is written).
+void blend_run(const uint8_t* lo, const uint8_t* hi, const uint16_t* w, uint8_t* out, int n) {
+  for (int e = 0; e < n; ++e) {
+    const unsigned we = w[e];
+    out[e] = static_cast<uint8_t>((lo[e] * (256U - we) + hi[e] * we + 128U) >> 8U);
+  }
+}
+
 /// A v(s) of eq. (1) [mm²], or NaN for an invalid lens.
 double aperture_times_image_distance_mm2(const ThinLens& lens) {
   if (check(lens) != Status::kOk) return std::numeric_limits<double>::quiet_NaN();
@@ -184,24 +193,32 @@ Status Defocus::apply(const cv::Mat& sharp, const cv::Mat& depth_m, const ThinLe
     half_sigma = sh;
     cv::pyrUp(half_, levels_[k], sharp.size(), cv::BORDER_REFLECT_101);
   }
-  // Each pixel blends the two levels around its σ.
+  // Each pixel blends the two levels around its σ. Per row: one lookup per pixel spreads its
+  // weight over its three channels, and each run of pixels between the same two levels (depth
+  // is smooth: runs are long) is blended by one loop over its bytes, which the compiler
+  // vectorises. A weight of 0 blends a level with itself.
   out.create(sharp.size(), CV_8UC3);
+  weights_.resize(3 * static_cast<std::size_t>(W));
   std::array<const uint8_t*, kLevelSigma.size()> row{};
   const Blend* lut = lut_.data();
+  uint16_t* w3 = weights_.data();
   for (int j = 0; j < H; ++j) {
     for (std::size_t k = 0; k < kLevelSigma.size(); ++k) {
       row[k] = k == 0 ? sharp.ptr<uint8_t>(j) : used[k] ? levels_[k].ptr<uint8_t>(j) : nullptr;
     }
     const uint16_t* q = sigma_q_.ptr<uint16_t>(j);
     uint8_t* o = out.ptr<uint8_t>(j);
-    for (int i = 0; i < W; ++i) {
-      const Blend b = lut[q[i]];  // (no branch: a weight of 0 blends the level with itself)
-      const uint8_t* lo = row[b.lower] + 3 * i;
-      const uint8_t* hi = row[b.upper] + 3 * i;
-      const int w = b.weight, v = 256 - w;
-      o[3 * i] = static_cast<uint8_t>((lo[0] * v + hi[0] * w + 128) >> 8);
-      o[3 * i + 1] = static_cast<uint8_t>((lo[1] * v + hi[1] * w + 128) >> 8);
-      o[3 * i + 2] = static_cast<uint8_t>((lo[2] * v + hi[2] * w + 128) >> 8);
+    int i = 0;
+    while (i < W) {
+      const Blend first = lut[q[i]];
+      int end = i;
+      for (; end < W; ++end) {
+        const Blend b = lut[q[end]];
+        if (b.lower != first.lower || b.upper != first.upper) break;
+        w3[3 * end] = w3[3 * end + 1] = w3[3 * end + 2] = b.weight;
+      }
+      blend_run(row[first.lower] + 3 * i, row[first.upper] + 3 * i, w3 + 3 * i, o + 3 * i, 3 * (end - i));
+      i = end;
     }
   }
   return Status::kOk;

@@ -107,6 +107,7 @@ class Defocus {
   DefocusParams params_;
   cv::Mat sigma_q_;                 ///< CV_16UC1, the Gaussian σ of every pixel in 1/64 px
   std::vector<Blend> lut_;           ///< per quantised σ
+  std::vector<uint16_t> weights_;    ///< a row's weights of the upper level, per channel
   std::vector<cv::Mat> levels_;      ///< levels_[k] = the frame blurred with the k-th σ
   cv::Mat half_, half_blurred_;
   double last_max_blur_px_ = 0.0;

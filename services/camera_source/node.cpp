@@ -31,7 +31,6 @@ DrivenBy driven_by(const config::CameraSourceConfig& cfg) {
   return DrivenBy::kNone;
 }
 
-
 SourceParams source_params(const config::CameraSourceConfig& cfg) {
   SourceParams p;
   p.max_consecutive_failures = static_cast<int>(cfg.max_consecutive_failures());

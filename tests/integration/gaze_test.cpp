@@ -104,6 +104,31 @@ TEST(SurveillanceScenario, TheHeadFixatesTheIntruderPursuesMeasuresDepthAndRepea
   }
 }
 
+// Issue 30: the eyes through the thin lens (stereo_head.defocus): the frames argus-camera sends
+// over DDS are blurred where the lens is out of focus, the head still fixates and keeps the
+// walker in its depth of field, and the run repeats itself byte for byte.
+TEST(SurveillanceScenario, WithALensThatFocusesTheRunKeepsTheWalkerInFocusAndRepeatsItself) {
+  const std::vector<std::string> lens{"--arg", "camera_head=--set", "--arg", "camera_head=stereo_head.defocus=true"};
+  const GazeRun a = run_scenario(lens);
+  ASSERT_EQ(a.exit, 0) << a.output;
+  ASSERT_FALSE(a.recording.empty()) << a.output;
+  EXPECT_EQ(a.report.rfind("result: fixated\n", 0), 0u) << a.report;
+  EXPECT_GT(report_value(a.report, "focus_frames"), 50) << a.report;
+  EXPECT_GE(report_value(a.report, "focus_in_depth_of_field"), 95.0) << a.report;
+  // The lens changed the eyes' images: not the pinhole run's frames.
+  const GazeRun pinhole_images = run_scenario({});
+  ASSERT_FALSE(pinhole_images.recording.empty()) << pinhole_images.output;
+  EXPECT_FALSE(recorded_payloads(a.recording, topics::kGazeFovea) ==
+               recorded_payloads(pinhole_images.recording, topics::kGazeFovea));
+  const GazeRun b = run_scenario(lens);
+  ASSERT_FALSE(b.recording.empty()) << b.output;
+  for (const char* topic : {topics::kHeadCommand, topics::kGazeStatus, topics::kGazeFovea}) {
+    const auto pa = recorded_payloads(a.recording, topic), pb = recorded_payloads(b.recording, topic);
+    EXPECT_GT(pa.size(), 100u) << topic;
+    EXPECT_TRUE(pa == pb) << topic << " differs between two runs (" << pa.size() << " vs " << pb.size() << ")";
+  }
+}
+
 // The walker starts inside the area, passes beside the head and walks behind it, beyond the
 // pan range: the head loses them and waits.
 TEST(SurveillanceScenario, AWalkerWhoLeavesTheFieldOfViewBringsTheHeadBackToWaiting) {
