@@ -139,7 +139,7 @@ Command add_calibrate(CLI::App& app) {
       ->capture_default_str();
   lens->add_option("--evaluations", o->evaluations,
                    "Evaluations of each of a row's two Fibonacci searches, after a coarse scan of 21 renders (20 "
-                   "bracket the focus to 1/8856 of the scan's step)")
+                   "bracket the focus to 1/8856 of the two scan steps around its sharpest sample)")
       ->check(CLI::Range(3, 60))
       ->capture_default_str();
   lens->add_option("--order", o->order, "Order of the polynomial of eq. (19) (the gaze config takes 1-8)")
