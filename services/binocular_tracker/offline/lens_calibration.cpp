@@ -41,8 +41,18 @@ LensCalibration calibrate_lens(const LensCalibrationParams& params) {
   camera::EyeOptics optics = params.eyes;
   if (!optics.defocus) optics.defocus = world::DefocusParams{};
   camera::EyeRenderer eye(optics);
-  // The eye 1.5 m above the ground looking along +x; the board's face at x = distance.
-  const Eigen::Isometry3d T_world_eye = world::camera_pose({0.0, 0.0, 1.5}, 0.0, 0.0);
+  // One board, its face at x = 0, wider and taller than the widest view at 10 m; the eye
+  // 1.5 m up looking along +x from x = −distance (moving the eye, not the board: the world and
+  // its textures are built once).
+  world::Scene scene;
+  world::Box board;
+  board.min_m = {0.0, -30.0, -20.0};
+  board.max_m = {0.2, 30.0, 20.0};
+  board.material = board.top_material = world::Material::kWall;
+  board.draw_bottom = true;
+  scene.boxes.push_back(board);
+  const world::World world(std::move(scene));
+  world::Renderer renderer(world, world::RenderParams{});
   const int w = optics.width_px, h = optics.height_px;
   const cv::Rect centre(static_cast<int>(std::lround(0.5 * w * (1.0 - params.centre_fraction))),
                         static_cast<int>(std::lround(0.5 * h * (1.0 - params.centre_fraction))),
@@ -51,15 +61,7 @@ LensCalibration calibrate_lens(const LensCalibrationParams& params) {
   LensCalibration out;
   cv::Mat image;
   for (const double distance : params.distances_m) {
-    world::Scene scene;
-    world::Box board;
-    board.min_m = {distance, -30.0, -20.0};  // wider and taller than the widest view at 10 m
-    board.max_m = {distance + 0.2, 30.0, 20.0};
-    board.material = board.top_material = world::Material::kWall;
-    board.draw_bottom = true;
-    scene.boxes.push_back(board);
-    const world::World world(std::move(scene));
-    world::Renderer renderer(world, world::RenderParams{});
+    const Eigen::Isometry3d T_world_eye = world::camera_pose({-distance, 0.0, 1.5}, 0.0, 0.0);
     for (const double zoom : params.zooms_mm) {
       const auto sharpness_at = [&](double focus) {
         const camera::EyeLens lens{.zoom_mm = zoom, .focus_dioptre = focus, .aperture_f_number = params.f_number};
