@@ -74,6 +74,28 @@ TEST(GazeClosedLoop, FixatesTheCuedWalkerWithinHalfASecond) {
   EXPECT_TRUE(checked);
 }
 
+// Issue 30: the lens focuses on the saccade's aim while the head moves, so that the first
+// fixation frame already has the walker in focus (before, the focus waited for the first
+// triangulated depth and stayed at infinity through the fixation). With the eyes through the
+// thin lens, so that the offline loop's defocused frames are exercised too.
+TEST(GazeClosedLoop, TheLensIsFocusedOnTheWalkerWhenTheSaccadeEnds) {
+  GazeLoopParams p = walker_scenario();
+  p.duration_s = 1.5;
+  p.eyes.defocus = world::DefocusParams{};
+  const GazeLoopResult r = run_gaze_closed_loop(p);
+  SCOPED_TRACE(format_result(r));
+  ASSERT_GE(r.fixated_s, 0.0);
+  bool checked = false;
+  for (const GazeLoopFrame& f : r.frames) {
+    if (f.status.state != GazeState::kFixation || !(f.true_depth_m > 0.0)) continue;
+    // The walker is 6-8 m away: 0.13-0.17 dpt, 0.02 dpt the cue's and the polynomial's slack.
+    EXPECT_NEAR(f.status.focus_dioptre, 1.0 / f.true_depth_m, 0.02) << "t " << f.t_s;
+    checked = true;
+    break;
+  }
+  EXPECT_TRUE(checked);
+}
+
 // Issue 9: "the fixation error stays under 5 px during pursuit at walking speed" (1.3 m/s,
 // 8.3 m → 4.2 m, turning on a 1 m arc), and "the depth error is under 3% at 3-8 m".
 TEST(GazeClosedLoop, PursuitErrorUnderFivePxAndDepthErrorUnderThreePercent) {
