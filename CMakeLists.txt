@@ -6,6 +6,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code everywhere: the Python module (python/) links the same static
+# libraries the services do.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -18,6 +21,7 @@ set(ARGUS_SHARE_DIR ${CMAKE_BINARY_DIR}/share/argus)
 
 option(ARGUS_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ARGUS_BUILD_BENCH "Build the benchmarks under tests/bench (not run by ctest)" ON)
+option(ARGUS_BUILD_PYTHON "Build the argus Python module (python/, pybind11)" ON)
 set(ARGUS_SANITIZE "" CACHE STRING "Sanitizers for all code, e.g. address,undefined")
 
 if(ARGUS_SANITIZE)
@@ -74,6 +78,9 @@ add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services)
 add_subdirectory(deploy)
+if(ARGUS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ARGUS_BUILD_TESTS)
   add_subdirectory(tests)

@@ -22,6 +22,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libfaketime
   # real test data: vtest.avi, tree.avi, rubberwhale1/2.png
   opencv-doc
+  # the argus Python module (python/) and its tests: pybind11, the system Python's headers,
+  # numpy, pytest; matplotlib for README's plot and Pillow for reading PNG exports in the tests
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-pil
 )
 
 # Node.js runs the official MCAP reader (@mcap/core) in the recording tests. The machine image

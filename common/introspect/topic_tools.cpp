@@ -103,27 +103,54 @@ int list_topics(const ListOptions& o, app::ShutdownSignal& shutdown, std::ostrea
   return 0;
 }
 
+struct TopicTap::Impl {
+  Impl(uint32_t domain, const std::string& name) : obs(domain, name) {}
+  Observer obs;
+  std::string type_name;
+  std::unique_ptr<dds::RawReader> reader;
+  dds::RawSample sample;
+};
+
+TopicTap::TopicTap(uint32_t domain, const std::string& topic, double wait_s, const std::string& name,
+                   size_t queue_capacity)
+    : impl_(std::make_unique<Impl>(domain, name)) {
+  impl_->type_name = wait_for_type(impl_->obs, topic, wait_s);
+  impl_->reader = std::make_unique<dds::RawReader>(impl_->obs.participant, topic, impl_->type_name, qos::kMonitor,
+                                                   dds::ReaderOptions{queue_capacity});
+}
+
+TopicTap::~TopicTap() = default;
+
+const std::string& TopicTap::type_name() const { return impl_->type_name; }
+
+bool TopicTap::take(std::vector<uint8_t>& bytes, std::chrono::milliseconds timeout, dds::SampleMeta* meta) {
+  if (!impl_->reader->take(impl_->sample, meta, timeout)) return false;
+  bytes.swap(impl_->sample.bytes);
+  return true;
+}
+
+uint64_t TopicTap::lost() const { return impl_->reader->lost(); }
+
 int echo_topic(const EchoOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
   idl::TypeRegistry registry;
   registry.load_folder(paths::idl_dir());
-  Observer obs(o.domain, "argus-topic-echo");
-  const std::string type_name = wait_for_type(obs, o.topic, o.wait_s);
+  TopicTap tap(o.domain, o.topic, o.wait_s, "argus-topic-echo");
+  const std::string& type_name = tap.type_name();
   const idl::TypePtr type = registry.find(type_name);
   if (!type) {
     throw runtime_error("type " + type_name + " of '" + o.topic + "' is not described by the IDL in " +
                         paths::idl_dir() + " (set ARGUS_IDL_DIR)");
   }
-  dds::RawReader reader(obs.participant, o.topic, type_name, qos::kMonitor, dds::ReaderOptions{256});
-  dds::RawSample sample;
+  std::vector<uint8_t> bytes;
   uint64_t printed = 0, undecodable = 0;
   while (!shutdown.requested() && (o.count == 0 || printed < o.count)) {
-    if (!reader.take(sample, nullptr, 100ms)) continue;
+    if (!tap.take(bytes, 100ms)) continue;
     try {
-      out << idl::cdr_to_json(*type, sample.bytes, o.json).dump() << "\n" << std::flush;
+      out << idl::cdr_to_json(*type, bytes, o.json).dump() << "\n" << std::flush;
       ++printed;
     } catch (const Error& e) {
       ++undecodable;
-      ARGUS_WARN("a sample of " << sample.bytes.size() << " bytes does not decode as " << type_name
+      ARGUS_WARN("a sample of " << bytes.size() << " bytes does not decode as " << type_name
                                 << ": " << e.what());
     }
   }
@@ -132,14 +159,12 @@ int echo_topic(const EchoOptions& o, app::ShutdownSignal& shutdown, std::ostream
 }
 
 int hz_topic(const HzOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
-  Observer obs(o.domain, "argus-topic-hz");
-  const std::string type_name = wait_for_type(obs, o.topic, o.wait_s);
-  dds::RawReader reader(obs.participant, o.topic, type_name, qos::kMonitor, dds::ReaderOptions{1024});
+  TopicTap tap(o.domain, o.topic, o.wait_s, "argus-topic-hz", 1024);
   RateMeter meter(o.window);
-  dds::RawSample sample;
+  std::vector<uint8_t> bytes;
   dds::SampleMeta meta;
   auto next_print = std::chrono::steady_clock::now() + ms(o.print_period_s);
-  out << "'" << o.topic << "' (" << type_name << ")\n";
+  out << "'" << o.topic << "' (" << tap.type_name() << ")\n";
   auto print = [&] {
     const RateStats s = meter.stats();
     std::ostringstream line;
@@ -149,12 +174,12 @@ int hz_topic(const HzOptions& o, app::ShutdownSignal& shutdown, std::ostream& ou
          << s.max_interval_s * 1e3 << " ms, std " << s.stddev_interval_s * 1e3 << " ms  ";
     line.precision(2);
     line << s.bytes_per_s / 1e6 << " MB/s  (window " << s.samples << ", total " << meter.total();
-    if (reader.lost() > 0) line << ", lost " << reader.lost();
+    if (tap.lost() > 0) line << ", lost " << tap.lost();
     line << ")";
     out << line.str() << "\n" << std::flush;
   };
   while (!shutdown.requested() && (o.count == 0 || meter.total() < o.count)) {
-    if (reader.take(sample, &meta, 20ms)) meter.add(meta.taken_monotonic_ns, sample.bytes.size());
+    if (tap.take(bytes, 20ms, &meta)) meter.add(meta.taken_monotonic_ns, bytes.size());
     if (std::chrono::steady_clock::now() >= next_print) {
       next_print += ms(o.print_period_s);
       print();

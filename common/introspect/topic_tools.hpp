@@ -3,14 +3,45 @@
 // joins the domain with its own participant, learns topics and types from discovery, and
 // takes samples raw (any type) with best-effort readers that never slow a writer down.
 
+#include <chrono>
 #include <cstdint>
+#include <memory>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "common/app/shutdown.hpp"
 #include "common/idl/cdr_json.hpp"
 
+namespace argus::dds {
+struct SampleMeta;
+}
+
 namespace argus::introspect {
+
+/// One topic of a running system, taken raw: joins `domain` with a participant of its own,
+/// learns the topic's type from its first writer's discovery, and takes the samples with a
+/// best-effort reader that never slows a writer down. `argus topic echo | hz` and the Python
+/// `argus.Subscriber` read with it.
+class TopicTap {
+ public:
+  /// Throws argus::Error (runtime) when no writer of `topic` appears within `wait_s`.
+  TopicTap(uint32_t domain, const std::string& topic, double wait_s, const std::string& name,
+           size_t queue_capacity = 256);
+  ~TopicTap();
+  TopicTap(const TopicTap&) = delete;
+  TopicTap& operator=(const TopicTap&) = delete;
+  [[nodiscard]] const std::string& type_name() const;
+  /// The next sample's CDR bytes (encapsulation header included); false when none came
+  /// within `timeout`.
+  bool take(std::vector<uint8_t>& bytes, std::chrono::milliseconds timeout, dds::SampleMeta* meta = nullptr);
+  /// Samples dropped because the caller took them more slowly than they came.
+  [[nodiscard]] uint64_t lost() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 struct ListOptions {
   uint32_t domain = 0;

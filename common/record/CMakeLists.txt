@@ -16,3 +16,8 @@ add_library(argus_record_export STATIC bag_export.cpp)
 target_link_libraries(argus_record_export PUBLIC argus_record argus_idl argus_convert argus_msgs
   ${OpenCV_LIBS})
 argus_warnings(argus_record_export)
+
+# The typed reader: messages of chosen topics in log-time order with their stored IDL types.
+add_library(argus_record_reader STATIC recording_reader.cpp)
+target_link_libraries(argus_record_reader PUBLIC argus_record argus_idl)
+argus_warnings(argus_record_reader)

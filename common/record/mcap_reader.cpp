@@ -135,22 +135,21 @@ MessageView parse_message(Cursor& c) {
   return m;
 }
 
-// Records of a chunk's (decompressed) body; throws on malformed content.
-uint64_t visit_chunk_records(std::span<const uint8_t> body, const ScanVisitor& v) {
+// Records of a chunk's (decompressed) body into `out`; throws on malformed content (the
+// caller then drops the whole chunk: no message of a damaged chunk is handed over).
+uint64_t parse_chunk_records(std::span<const uint8_t> body, RecordBatch& out) {
   Cursor c(body);
   uint64_t messages = 0;
   while (c.left() > 0) {
     const auto op = static_cast<Opcode>(c.u8());
     Cursor rec(c.take(c.u64()));
     switch (op) {
-      case Opcode::kSchema: if (v.on_schema) v.on_schema(parse_schema(rec)); break;
-      case Opcode::kChannel: if (v.on_channel) v.on_channel(parse_channel(rec)); break;
-      case Opcode::kMessage: {
-        const MessageView m = parse_message(rec);
-        if (v.on_message) v.on_message(m);
+      case Opcode::kSchema: out.schemas.push_back(parse_schema(rec)); break;
+      case Opcode::kChannel: out.channels.push_back(parse_channel(rec)); break;
+      case Opcode::kMessage:
+        out.messages.push_back(parse_message(rec));
         ++messages;
         break;
-      }
       default:
         throw runtime_error("record 0x" + std::to_string(static_cast<int>(op)) + " not allowed in a chunk");
     }
@@ -159,6 +158,169 @@ uint64_t visit_chunk_records(std::span<const uint8_t> body, const ScanVisitor& v
 }
 
 }  // namespace
+
+void RecordBatch::clear() {
+  owner.reset();
+  schemas.clear();
+  channels.clear();
+  messages.clear();
+  start_time_ns = 0;
+  chunk = false;
+}
+
+struct McapScanner::Impl {
+  ScannerOptions options;
+  std::shared_ptr<const MappedFile> mapped;
+  std::span<const uint8_t> file;
+  uint64_t pos = 8;
+  bool data_end = false;
+  bool finished = false;
+  ScanReport report;
+
+  void finish() {
+    if (finished) return;
+    finished = true;
+    if (!report.complete && report.problems.empty()) report.problems.push_back("the file ends without a footer");
+  }
+
+  // One top-level record; true when it filled `batch` with something for the caller.
+  bool read_record(RecordBatch& batch) {
+    if (file.size() - pos < 9) {
+      report.problems.push_back(std::to_string(file.size() - pos) + " stray bytes " + at(pos) + " (torn record)");
+      pos = file.size();
+      return false;
+    }
+    const auto op = static_cast<Opcode>(file[pos]);
+    uint64_t len = 0;
+    for (int i = 0; i < 8; ++i) len |= static_cast<uint64_t>(file[pos + 1 + static_cast<uint64_t>(i)]) << (8 * i);
+    if (len > file.size() - pos - 9) {
+      report.problems.push_back("record 0x" + std::to_string(static_cast<int>(op)) + " " + at(pos) + " claims " +
+                                std::to_string(len) + " bytes, only " + std::to_string(file.size() - pos - 9) +
+                                " left (torn end: the writer did not finish)");
+      pos = file.size();
+      return false;
+    }
+    Cursor rec(file.subspan(pos + 9, len));
+    const uint64_t record_start = pos;
+    pos += 9 + len;
+    bool filled = false;
+    try {
+      switch (op) {
+        case Opcode::kHeader:
+          report.profile = rec.str();
+          report.library = rec.str();
+          report.header_ok = true;
+          break;
+        case Opcode::kSchema:
+          if (!data_end) {
+            batch.schemas.push_back(parse_schema(rec));
+            filled = true;
+          }
+          break;
+        case Opcode::kChannel:
+          if (!data_end) {
+            batch.channels.push_back(parse_channel(rec));
+            filled = true;
+          }
+          break;
+        case Opcode::kMessage: {
+          batch.messages.push_back(parse_message(rec));
+          batch.start_time_ns = batch.messages.back().log_time_ns;
+          batch.owner = mapped;
+          ++report.messages;
+          filled = true;
+          break;
+        }
+        case Opcode::kChunk: {
+          if (options.skip_chunks) break;
+          ChunkInfo ci;
+          ci.offset = record_start;
+          ci.start_time_ns = rec.u64();
+          ci.end_time_ns = rec.u64();
+          ci.uncompressed_size = rec.u64();
+          const uint32_t crc = rec.u32();
+          ci.compression = rec.str();
+          const auto body = rec.take(rec.u64());
+          ci.compressed_size = body.size();
+          if (ci.end_time_ns < options.start_ns || ci.start_time_ns >= options.end_ns) break;
+          if (ci.uncompressed_size > (uint64_t{1} << 34)) throw runtime_error("implausible chunk size");
+          auto raw = std::make_shared<std::vector<uint8_t>>(decompress(ci.compression, body, ci.uncompressed_size));
+          if (crc != 0 && crc32(*raw) != crc) throw runtime_error("chunk CRC mismatch");
+          RecordBatch parsed;  // the whole chunk is validated before any of it is handed over
+          ci.messages = parse_chunk_records(*raw, parsed);
+          batch = std::move(parsed);
+          batch.owner = std::move(raw);
+          batch.start_time_ns = ci.start_time_ns;
+          batch.chunk = true;
+          report.messages += ci.messages;
+          report.chunks.push_back(ci);
+          filled = true;
+          break;
+        }
+        case Opcode::kMetadata: {
+          const std::string name = rec.str();
+          report.metadata[name] = rec.string_map();
+          break;
+        }
+        case Opcode::kDataEnd:
+          data_end = true;
+          break;
+        case Opcode::kFooter: {
+          const uint64_t summary_start = rec.u64();
+          (void)rec.u64();
+          const uint32_t crc = rec.u32();
+          const bool magic = file.size() - pos == 8 && std::memcmp(file.data() + pos, kMagic, 8) == 0;
+          report.complete = data_end && magic;
+          if (summary_start > 0 && summary_start <= record_start) {
+            const auto covered = file.subspan(summary_start, record_start + 9 + 16 - summary_start);
+            report.summary_crc_ok = crc == 0 || crc32(covered) == crc;
+          }
+          if (!magic) report.problems.push_back("no trailing magic after the footer");
+          pos = file.size();
+          break;
+        }
+        default:
+          break;  // summary records, indexes: checked through the footer CRC
+      }
+    } catch (const Error& e) {
+      batch.clear();
+      filled = false;
+      if (op == Opcode::kChunk) {
+        ++report.bad_chunks;
+        report.problems.push_back("chunk " + at(record_start) + " skipped: " + e.what());
+      } else {
+        report.problems.push_back("record 0x" + std::to_string(static_cast<int>(op)) + " " + at(record_start) +
+                                  " skipped: " + e.what());
+      }
+    }
+    report.end_offset = pos;
+    return filled;
+  }
+};
+
+McapScanner::McapScanner(const std::string& path, ScannerOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  // Mapped, not read: a recording can be larger than memory; pages come and go as needed.
+  impl_->mapped = std::make_shared<const MappedFile>(path);
+  impl_->file = impl_->mapped->bytes();
+  impl_->report.file_size = impl_->file.size();
+  if (impl_->file.size() < 8 || std::memcmp(impl_->file.data(), kMagic, 8) != 0) {
+    throw usage_error("'" + path + "' is not an MCAP file (no MCAP magic at its start)");
+  }
+}
+
+McapScanner::~McapScanner() = default;
+
+bool McapScanner::next(RecordBatch& batch) {
+  batch.clear();
+  while (impl_->pos < impl_->file.size()) {
+    if (impl_->read_record(batch)) return true;
+  }
+  impl_->finish();
+  return false;
+}
+
+const ScanReport& McapScanner::report() const { return impl_->report; }
 
 ScanReport scan_mcap_by_topic(const std::string& path,
                               const std::function<void(const std::string& topic, const MessageView&)>& on_message) {
@@ -173,111 +335,22 @@ ScanReport scan_mcap_by_topic(const std::string& path,
 }
 
 ScanReport scan_mcap(const std::string& path, const ScanVisitor& v) {
-  // Mapped, not read: a recording can be larger than memory; pages come and go as needed.
-  const MappedFile mapped(path);
-  const std::span<const uint8_t> file = mapped.bytes();
-  ScanReport r;
-  r.file_size = file.size();
-  if (file.size() < 8 || std::memcmp(file.data(), kMagic, 8) != 0) {
-    throw usage_error("'" + path + "' is not an MCAP file (no MCAP magic at its start)");
+  McapScanner scanner(path, ScannerOptions{v.skip_chunks});
+  RecordBatch batch;
+  bool stopped = false;
+  while (!(stopped = v.keep_going && !v.keep_going()) && scanner.next(batch)) {
+    for (const auto& s : batch.schemas) {
+      if (v.on_schema) v.on_schema(s);
+    }
+    for (const auto& c : batch.channels) {
+      if (v.on_channel) v.on_channel(c);
+    }
+    for (const auto& m : batch.messages) {
+      if (v.on_message) v.on_message(m);
+    }
   }
-  const std::span<const uint8_t> all = file;
-  uint64_t pos = 8;
-  bool data_end = false;
-  uint64_t summary_start_seen = 0;
-  while (pos < file.size()) {
-    if (v.keep_going && !v.keep_going()) break;
-    if (file.size() - pos < 9) {
-      r.problems.push_back(std::to_string(file.size() - pos) + " stray bytes " + at(pos) + " (torn record)");
-      break;
-    }
-    const auto op = static_cast<Opcode>(file[pos]);
-    uint64_t len = 0;
-    for (int i = 0; i < 8; ++i) len |= static_cast<uint64_t>(file[pos + 1 + static_cast<uint64_t>(i)]) << (8 * i);
-    if (len > file.size() - pos - 9) {
-      r.problems.push_back("record 0x" + std::to_string(static_cast<int>(op)) + " " + at(pos) + " claims " +
-                           std::to_string(len) + " bytes, only " + std::to_string(file.size() - pos - 9) +
-                           " left (torn end: the writer did not finish)");
-      break;
-    }
-    Cursor rec(all.subspan(pos + 9, len));
-    const uint64_t record_start = pos;
-    pos += 9 + len;
-    try {
-      switch (op) {
-        case Opcode::kHeader:
-          r.profile = rec.str();
-          r.library = rec.str();
-          r.header_ok = true;
-          break;
-        case Opcode::kSchema: if (!data_end && v.on_schema) v.on_schema(parse_schema(rec)); break;
-        case Opcode::kChannel: if (!data_end && v.on_channel) v.on_channel(parse_channel(rec)); break;
-        case Opcode::kMessage: {
-          const MessageView m = parse_message(rec);
-          if (v.on_message) v.on_message(m);
-          ++r.messages;
-          break;
-        }
-        case Opcode::kChunk: {
-          if (v.skip_chunks) break;
-          ChunkInfo ci;
-          ci.offset = record_start;
-          ci.start_time_ns = rec.u64();
-          ci.end_time_ns = rec.u64();
-          ci.uncompressed_size = rec.u64();
-          const uint32_t crc = rec.u32();
-          ci.compression = rec.str();
-          const auto body = rec.take(rec.u64());
-          ci.compressed_size = body.size();
-          if (ci.uncompressed_size > (uint64_t{1} << 34)) throw runtime_error("implausible chunk size");
-          const auto raw = decompress(ci.compression, body, ci.uncompressed_size);
-          if (crc != 0 && crc32(raw) != crc) throw runtime_error("chunk CRC mismatch");
-          // Validate the whole chunk before handing any message over.
-          (void)visit_chunk_records(raw, {});
-          ci.messages = visit_chunk_records(raw, v);
-          r.messages += ci.messages;
-          r.chunks.push_back(ci);
-          break;
-        }
-        case Opcode::kMetadata: {
-          const std::string name = rec.str();
-          r.metadata[name] = rec.string_map();
-          break;
-        }
-        case Opcode::kDataEnd:
-          data_end = true;
-          summary_start_seen = pos;
-          break;
-        case Opcode::kFooter: {
-          const uint64_t summary_start = rec.u64();
-          (void)rec.u64();
-          const uint32_t crc = rec.u32();
-          const bool magic = file.size() - pos == 8 && std::memcmp(file.data() + pos, kMagic, 8) == 0;
-          r.complete = data_end && magic;
-          if (summary_start > 0 && summary_start <= record_start) {
-            const auto covered = all.subspan(summary_start, record_start + 9 + 16 - summary_start);
-            r.summary_crc_ok = crc == 0 || crc32(covered) == crc;
-          }
-          if (!magic) r.problems.push_back("no trailing magic after the footer");
-          pos = file.size();
-          break;
-        }
-        default:
-          break;  // summary records, indexes: checked through the footer CRC
-      }
-    } catch (const Error& e) {
-      if (op == Opcode::kChunk) {
-        ++r.bad_chunks;
-        r.problems.push_back("chunk " + at(record_start) + " skipped: " + e.what());
-      } else {
-        r.problems.push_back("record 0x" + std::to_string(static_cast<int>(op)) + " " + at(record_start) +
-                             " skipped: " + e.what());
-      }
-    }
-    r.end_offset = pos;
-  }
-  (void)summary_start_seen;
-  if (!r.complete && r.problems.empty()) r.problems.push_back("the file ends without a footer");
+  ScanReport r = scanner.report();
+  if (stopped && !r.complete && r.problems.empty()) r.problems.push_back("the file ends without a footer");
   return r;
 }
 

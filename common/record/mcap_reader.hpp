@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -65,6 +66,47 @@ struct ScanVisitor {
   /// Skip the contents of chunks (no decompression): a quick look at the records outside them
   /// (argus writers put schemas and channels there).
   bool skip_chunks = false;
+};
+
+/// The records of one step of a scan: one chunk's records, or one record outside chunks.
+/// Within a chunk, schemas and channels are listed before the messages.
+struct RecordBatch {
+  std::shared_ptr<const void> owner;  ///< keeps the bytes the messages point into alive
+  std::vector<SchemaRecord> schemas;
+  std::vector<ChannelRecord> channels;
+  std::vector<MessageView> messages;  ///< data valid while `owner` (or a copy of it) is held
+  uint64_t start_time_ns = 0;         ///< the chunk's declared first log time; a lone message's own
+  bool chunk = false;
+  void clear();
+};
+
+struct ScannerOptions {
+  /// Skip the contents of chunks (no decompression): see ScanVisitor::skip_chunks.
+  bool skip_chunks = false;
+  /// Chunks whose declared log times lie wholly outside [start, end) are skipped without
+  /// being decompressed (their messages would all be outside the range). Not a filter of
+  /// single messages: the caller filters those.
+  uint64_t start_ns = 0, end_ns = UINT64_MAX;
+};
+
+/// Pull-based reading of the data section, one batch at a time, in file order, with the
+/// same tolerance as scan_mcap (which is built on it). Holds the file mapped while it lives;
+/// the batches' owners keep their bytes alive after it is gone.
+class McapScanner {
+ public:
+  /// Throws argus::Error (usage) when the file cannot be opened or is not MCAP at all.
+  explicit McapScanner(const std::string& path, ScannerOptions options = {});
+  ~McapScanner();
+  McapScanner(const McapScanner&) = delete;
+  McapScanner& operator=(const McapScanner&) = delete;
+  /// The next batch (replacing `batch`'s contents); false when the readable records end.
+  bool next(RecordBatch& batch);
+  /// What was read and skipped so far; complete once next() has returned false.
+  [[nodiscard]] const ScanReport& report() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Reads `path` front to back (data section only; the summary is checked, not needed).

@@ -58,3 +58,11 @@ argus_warnings(tracker_quality_bench)
 target_compile_definitions(tracker_quality_bench PRIVATE OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data"
   ARGUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tracker_quality_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# The recording reader in C++ beside the Python module (python_reader_bench.py drives both).
+add_executable(recording_read_bench recording_read_bench.cpp)
+target_link_libraries(recording_read_bench PRIVATE argus_record_reader argus_msgs argus_test_support
+  opencv_videoio opencv_imgproc CLI11::CLI11)
+argus_warnings(recording_read_bench)
+target_compile_definitions(recording_read_bench PRIVATE OPENCV_DATA_DIR="/usr/share/doc/opencv-doc/examples/data")
+set_target_properties(recording_read_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -1,0 +1,77 @@
+#include "common/record/recording_reader.hpp"
+
+#include <algorithm>
+
+#include "common/core/error.hpp"
+
+namespace argus::record {
+
+RecordingReader::RecordingReader(const std::string& path, ReadOptions options)
+    : options_(std::move(options)),
+      scanner_(path, ScannerOptions{false, options_.start_ns, options_.end_ns}) {}
+
+void RecordingReader::add_channel(const ChannelRecord& c) {
+  if (topics_.count(c.id) != 0) return;  // the summary repeats channels; the first one counts
+  RecordedTopic& t = topics_[c.id];
+  t.topic = c.topic;
+  t.message_encoding = c.message_encoding;
+  if (auto it = c.metadata.find("dds_type"); it != c.metadata.end()) t.type = it->second;
+  const auto s = schemas_.find(c.schema_id);
+  if (t.type.empty() && s != schemas_.end()) t.type = s->second.name;
+  selected_[c.id] = options_.topics.empty() ||
+                    std::find(options_.topics.begin(), options_.topics.end(), c.topic) != options_.topics.end();
+  if (s == schemas_.end()) {
+    t.schema_problem = "no schema recorded for the channel";
+  } else if (s->second.encoding != "omgidl") {
+    t.schema_problem = "schema encoding '" + s->second.encoding + "' is not omgidl";
+  } else {
+    try {
+      idl::TypeRegistry registry;
+      registry.load_text(c.topic + " (schema " + s->second.name + ")",
+                          std::string(s->second.data.begin(), s->second.data.end()));
+      const idl::TypePtr found = registry.find(t.type);
+      if (found) {
+        t.model = found;  // shared: it keeps its nested types alive without the registry
+      } else {
+        t.schema_problem = "the stored schema does not define " + t.type;
+      }
+    } catch (const Error& e) {
+      t.schema_problem = std::string("the stored schema does not parse: ") + e.what();
+    }
+  }
+}
+
+bool RecordingReader::pull() {
+  if (exhausted_ || !scanner_.next(batch_)) {
+    exhausted_ = true;
+    return false;
+  }
+  for (auto& s : batch_.schemas) schemas_.emplace(s.id, std::move(s));
+  for (const auto& c : batch_.channels) add_channel(c);
+  last_batch_start_ns_ = batch_.start_time_ns;
+  for (const auto& m : batch_.messages) {
+    const auto sel = selected_.find(m.channel_id);
+    if (sel == selected_.end() || !sel->second) continue;  // not chosen, or its channel is unknown
+    if (m.log_time_ns < options_.start_ns || m.log_time_ns >= options_.end_ns) continue;
+    heap_.push(Pending{m.log_time_ns, order_++, &topics_.at(m.channel_id), m, batch_.owner});
+  }
+  return true;
+}
+
+bool RecordingReader::next(RecordedMessage& out) {
+  // A message may go out once no batch still to come can hold an earlier one: the last batch
+  // pulled starts after it (chunks start in non-decreasing time, see the header).
+  while (!exhausted_ && (heap_.empty() || last_batch_start_ns_ <= heap_.top().log_time_ns)) pull();
+  if (heap_.empty()) return false;
+  const Pending& p = heap_.top();
+  out.topic = p.topic;
+  out.sequence = p.message.sequence;
+  out.log_time_ns = p.log_time_ns;
+  out.publish_time_ns = p.message.publish_time_ns;
+  out.data = p.message.data;
+  out.owner = p.owner;
+  heap_.pop();
+  return true;
+}
+
+}  // namespace argus::record

@@ -1,0 +1,86 @@
+#pragma once
+// The typed way to read a recording: the messages of chosen topics in log-time order, within a
+// time range, each with its topic, its IDL type (parsed from the schema stored in the file, so
+// an old recording reads without the IDL of the build that made it) and its CDR bytes, which
+// stay valid for as long as the message (or a copy of its owner) is held. Damage is tolerated
+// as by scan_mcap: intact chunks are read and what was skipped is reported.
+//
+// Log-time order: messages are merged across chunks, holding at most the chunks whose declared
+// time ranges overlap. Exact when chunks start in non-decreasing time in file order (argus'
+// recorder writes them so, as do the MCAP writers we know of); otherwise, file order where they
+// do not.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <queue>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/idl/idl_types.hpp"
+#include "common/record/mcap_reader.hpp"
+
+namespace argus::record {
+
+struct RecordedTopic {
+  std::string topic;
+  std::string type;              ///< the DDS type name ("argus::msg::Image")
+  std::string message_encoding;  ///< "cdr" for everything argus records
+  idl::TypePtr model;            ///< from the stored omgidl schema; null when there is none usable
+  std::string schema_problem;    ///< why `model` is null (empty when it is not)
+};
+
+struct RecordedMessage {
+  const RecordedTopic* topic = nullptr;  ///< owned by the reader: valid while it lives
+  uint32_t sequence = 0;
+  uint64_t log_time_ns = 0;
+  uint64_t publish_time_ns = 0;
+  std::span<const uint8_t> data;         ///< CDR bytes, encapsulation header included
+  std::shared_ptr<const void> owner;     ///< keeps `data` alive
+};
+
+struct ReadOptions {
+  std::vector<std::string> topics;       ///< empty = every topic
+  uint64_t start_ns = 0;                 ///< log times in [start, end)
+  uint64_t end_ns = UINT64_MAX;
+};
+
+class RecordingReader {
+ public:
+  /// Throws argus::Error (usage) when the file cannot be opened or is not MCAP.
+  explicit RecordingReader(const std::string& path, ReadOptions options = {});
+  /// The next message in log-time order; false at the end of the readable messages.
+  bool next(RecordedMessage& out);
+  /// What was read and skipped so far (complete after next() returned false).
+  [[nodiscard]] const ScanReport& report() const { return scanner_.report(); }
+  /// Topics seen so far, by channel id (all of them once the reading is done).
+  [[nodiscard]] const std::map<uint16_t, RecordedTopic>& topics() const { return topics_; }
+
+ private:
+  struct Pending {
+    uint64_t log_time_ns;
+    uint64_t order;  // file order: ties in log time keep it
+    const RecordedTopic* topic;
+    MessageView message;
+    std::shared_ptr<const void> owner;
+    bool operator>(const Pending& o) const {
+      return log_time_ns != o.log_time_ns ? log_time_ns > o.log_time_ns : order > o.order;
+    }
+  };
+  bool pull();  // one more batch into the heap; false at the end
+  void add_channel(const ChannelRecord& c);
+
+  ReadOptions options_;
+  McapScanner scanner_;
+  RecordBatch batch_;
+  bool exhausted_ = false;
+  uint64_t last_batch_start_ns_ = 0;
+  uint64_t order_ = 0;
+  std::map<uint16_t, SchemaRecord> schemas_;
+  std::map<uint16_t, RecordedTopic> topics_;
+  std::map<uint16_t, bool> selected_;
+  std::priority_queue<Pending, std::vector<Pending>, std::greater<>> heap_;
+};
+
+}  // namespace argus::record
