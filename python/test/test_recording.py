@@ -166,7 +166,15 @@ def test_a_truncated_recording_gives_its_intact_prefix(scenario_recording, workd
             got.append((m.topic, m.log_time_ns, m.data.tobytes()))
     assert e.value.problems and "torn" in " ".join(e.value.problems)
     assert 0 < len(got) < len(good)
-    assert all(g in good for g in got[:50])  # what comes is what was recorded
+    # What comes is what was recorded, byte for byte, in the same order; and it is all of the
+    # recording up to where the file was cut. (Not exactly a prefix: the recorder's listener
+    # threads take log times a little before they write, so neighbouring chunks overlap by a
+    # few ms and the first lost chunk holds some messages older than the last ones read.)
+    got_set = set(got)
+    assert len(got_set) == len(got) and got_set <= set(good)
+    assert [g for g in good if g in got_set] == got
+    cut = got[-1][1] - 100_000_000
+    assert all(g in got_set for g in good if g[1] < cut)
     assert not rec.complete
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
