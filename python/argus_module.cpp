@@ -265,6 +265,7 @@ class Recording {
                            std::optional<int64_t> end, bool raw, const std::string& on_damage) {
     record::ReadOptions o;
     if (topics) {
+      if (topics->empty()) throw py::value_error("topics is empty: leave it out to read every topic");
       for (const auto& t : *topics) {
         if (types_.count(t) == 0) {
           std::string known;
@@ -272,7 +273,7 @@ class Recording {
           throw py::key_error("no topic '" + t + "' in '" + path_ + "'; it has: " + known);
         }
       }
-      o.topics = *topics;
+      o.topics = TopicFilter(*topics, "", "");
     }
     if (start && *start < 0) throw py::value_error("start must be a log time in ns >= 0");
     if (end && *end < 0) throw py::value_error("end must be a log time in ns >= 0");

@@ -18,6 +18,6 @@ target_link_libraries(argus_record_export PUBLIC argus_record argus_idl argus_co
 argus_warnings(argus_record_export)
 
 # The typed reader: messages of chosen topics in log-time order with their stored IDL types.
-add_library(argus_record_reader STATIC recording_reader.cpp)
+add_library(argus_record_reader STATIC recording_reader.cpp bag_edit.cpp)
 target_link_libraries(argus_record_reader PUBLIC argus_record argus_idl)
 argus_warnings(argus_record_reader)

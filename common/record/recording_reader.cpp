@@ -1,7 +1,5 @@
 #include "common/record/recording_reader.hpp"
 
-#include <algorithm>
-
 #include "common/core/error.hpp"
 
 namespace argus::record {
@@ -13,13 +11,15 @@ RecordingReader::RecordingReader(const std::string& path, ReadOptions options)
 void RecordingReader::add_channel(const ChannelRecord& c) {
   if (topics_.count(c.id) != 0) return;  // the summary repeats channels; the first one counts
   RecordedTopic& t = topics_[c.id];
+  t.channel_id = c.id;
   t.topic = c.topic;
+  t.channel_metadata = c.metadata;
   t.message_encoding = c.message_encoding;
   if (auto it = c.metadata.find("dds_type"); it != c.metadata.end()) t.type = it->second;
   const auto s = schemas_.find(c.schema_id);
   if (t.type.empty() && s != schemas_.end()) t.type = s->second.name;
-  selected_[c.id] = options_.topics.empty() ||
-                    std::find(options_.topics.begin(), options_.topics.end(), c.topic) != options_.topics.end();
+  selected_[c.id] = options_.topics.selected(c.topic);
+  if (s != schemas_.end()) t.schema = s->second;
   if (s == schemas_.end()) {
     t.schema_problem = "no schema recorded for the channel";
   } else if (s->second.encoding != "omgidl") {

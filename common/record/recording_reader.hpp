@@ -13,22 +13,27 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <queue>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "common/core/topic_filter.hpp"
 #include "common/idl/idl_types.hpp"
 #include "common/record/mcap_reader.hpp"
 
 namespace argus::record {
 
 struct RecordedTopic {
+  uint16_t channel_id = 0;
   std::string topic;
   std::string type;              ///< the DDS type name ("argus::msg::Image")
   std::string message_encoding;  ///< "cdr" for everything argus records
   idl::TypePtr model;            ///< from the stored omgidl schema; null when there is none usable
   std::string schema_problem;    ///< why `model` is null (empty when it is not)
+  std::map<std::string, std::string> channel_metadata;
+  std::optional<SchemaRecord> schema;  ///< as stored (to copy it into another file)
 };
 
 struct RecordedMessage {
@@ -41,7 +46,7 @@ struct RecordedMessage {
 };
 
 struct ReadOptions {
-  std::vector<std::string> topics;       ///< empty = every topic
+  TopicFilter topics{{}, "", ""};        ///< default: every topic
   uint64_t start_ns = 0;                 ///< log times in [start, end)
   uint64_t end_ns = UINT64_MAX;
 };

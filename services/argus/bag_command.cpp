@@ -1,15 +1,17 @@
-// argus bag info | diff | record | recover | export (common/record does the work).
+// argus bag info | diff | record | recover | export | filter | merge (common/record does the work).
 
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <iostream>
+#include <optional>
 
 #include "common/core/error.hpp"
 #include "common/core/install_paths.hpp"
 #include "common/core/topic_filter.hpp"
 #include "common/record/bag_diff.hpp"
+#include "common/record/bag_edit.hpp"
 #include "common/record/bag_export.hpp"
 #include "common/record/bag_info.hpp"
 #include "common/record/mcap_reader.hpp"
@@ -27,6 +29,9 @@ Command add_bag(CLI::App& app) {
     std::string images = "png";
     bool images_json = false;
     double fps = 0;
+    std::optional<double> start_s, end_s;
+    std::string compression = "zstd";
+    std::vector<std::string> inputs;
   };
   auto o = std::make_shared<Options>();
   auto* info = app.add_subcommand("info", "Topics, types, counts, rates, duration, size, lost counts");
@@ -56,10 +61,45 @@ Command add_bag(CLI::App& app) {
   exp->add_option("--fps", o->fps, "Video frame rate (default: the recorded rate)")->check(CLI::NonNegativeNumber);
   exp->footer("Writes <output>/<topic>.jsonl (one JSON object per message: log_time_ns, publish_time_ns,\n"
               "sequence, message), <output>/<topic>/NNNNNN.png or <output>/<topic>.avi.");
+  auto* filt = app.add_subcommand("filter", "A recording of chosen topics and a time range of another");
+  filt->add_option("file", o->file, "Recording (.mcap)")->required()->check(CLI::ExistingFile);
+  filt->add_option("-o,--output", o->out, "New recording")->required();
+  filt->add_option("--topics", o->topics, "Keep these topics (default: all)");
+  filt->add_option("--regex", o->regex, "Keep also topics matching this expression");
+  filt->add_option("--exclude", o->exclude, "Drop topics matching this expression");
+  filt->add_option("--start", o->start_s, "Keep from S seconds after the recording's first message")
+      ->check(CLI::NonNegativeNumber);
+  filt->add_option("--end", o->end_s, "Keep until E seconds after the recording's first message (exclusive)")
+      ->check(CLI::NonNegativeNumber);
+  filt->add_option("--compression", o->compression, "Chunk compression of the output")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))->capture_default_str();
+  filt->footer("Example: argus bag filter run.mcap -o cut.mcap --topics plaza/image surveillance/tracks "
+                 "--start 2 --end 5\nSchemas, channel metadata and the file's metadata are kept.");
+  auto* merge = app.add_subcommand("merge", "One recording of several, their messages in log-time order");
+  merge->add_option("files", o->inputs, "Recordings (.mcap), two or more")->required()->check(CLI::ExistingFile);
+  merge->add_option("-o,--output", o->out, "New recording")->required();
+  merge->add_option("--compression", o->compression, "Chunk compression of the output")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))->capture_default_str();
+  merge->footer("Example: argus bag merge camera.mcap tracks.mcap -o both.mcap\n"
+                "A topic in several files is one channel; it must have one type.");
   auto* rec = app.add_subcommand("record", "Same as argus-record (all its options pass through)");
   rec->allow_extras();
   rec->prefix_command();
-  return [o, info, diff, rec, exp]() -> int {
+  return [o, info, diff, rec, exp, filt, merge]() -> int {
+    if (filt->parsed()) {
+      record::FilterOptions fo;
+      fo.topics = TopicFilter(o->topics, o->regex, o->exclude);
+      fo.start_s = o->start_s;
+      fo.end_s = o->end_s;
+      fo.compression = record::parse_compression(o->compression);
+      std::cout << record::format_edit(record::filter_recording(o->file, o->out, fo), o->out);
+      return 0;
+    }
+    if (merge->parsed()) {
+      std::cout << record::format_edit(
+          record::merge_recordings(o->inputs, o->out, record::parse_compression(o->compression)), o->out);
+      return 0;
+    }
     if (rec->parsed()) {
       // The recorder is its own process (it has its own signals, DDS participants and exit
       // code): run it in this process' place.

@@ -76,7 +76,7 @@ TEST_F(RecordingReaderTest, MessagesComeInLogTimeOrderAcrossOverlappingChunks) {
 TEST_F(RecordingReaderTest, TopicsAndTimeRangeSelect) {
   write();
   ReadOptions o;
-  o.topics = {"b"};
+  o.topics = TopicFilter({"b"}, "", "");
   o.start_ns = 1200;
   o.end_ns = 1400;
   const auto sel = read_all(o);

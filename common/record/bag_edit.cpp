@@ -1,0 +1,202 @@
+#include "common/record/bag_edit.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "common/core/error.hpp"
+#include "common/core/format.hpp"
+#include "common/record/mcap_reader.hpp"
+#include "common/record/recording_reader.hpp"
+
+namespace argus::record {
+namespace fs = std::filesystem;
+
+uint64_t EditReport::total() const {
+  uint64_t n = 0;
+  for (const auto& [topic, count] : messages) n += count;
+  return n;
+}
+
+namespace {
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+// Channels and schemas of the output, made on first use from the inputs' records.
+class ChannelCopier {
+ public:
+  explicit ChannelCopier(McapWriter& w) : w_(w) {}
+  uint16_t channel(const RecordedTopic& t, const std::string& file) {
+    if (auto it = channels_.find(t.topic); it != channels_.end()) {
+      if (it->second.type != t.type) {
+        throw usage_error("'" + t.topic + "' is " + it->second.type + " in " + it->second.file + " but " + t.type +
+                          " in " + file + ": one topic cannot have two types (leave one out with --exclude)");
+      }
+      return it->second.id;
+    }
+    uint16_t schema = 0;
+    if (t.schema) {
+      const auto key = t.schema->name + '\0' + t.schema->encoding + '\0' +
+                       std::string(t.schema->data.begin(), t.schema->data.end());
+      auto s = schemas_.find(key);
+      if (s == schemas_.end()) {
+        s = schemas_.emplace(key, w_.add_schema(t.schema->name, t.schema->encoding, t.schema->data)).first;
+      }
+      schema = s->second;
+    }
+    const uint16_t id = w_.add_channel(schema, t.topic, t.message_encoding, t.channel_metadata);
+    channels_[t.topic] = Channel{id, t.type, file};
+    return id;
+  }
+
+ private:
+  struct Channel {
+    uint16_t id;
+    std::string type, file;
+  };
+  McapWriter& w_;
+  std::map<std::string, Channel> channels_;
+  std::map<std::string, uint16_t> schemas_;
+};
+
+WriterOptions writer_options(Compression c) {
+  WriterOptions o;
+  o.compression = c;
+  o.library = "argus bag";
+  return o;
+}
+
+void add_problems(EditReport& r, const std::string& file, const ScanReport& scan) {
+  for (const auto& p : scan.problems) r.problems.push_back(file + ": " + p);
+}
+
+std::string topics_of(const std::string& file) {
+  std::string names;
+  ScanVisitor v;
+  v.skip_chunks = true;
+  std::map<std::string, bool> seen;
+  v.on_channel = [&](const ChannelRecord& c) { seen[c.topic] = true; };
+  (void)scan_mcap(file, v);
+  for (const auto& [t, yes] : seen) names += (names.empty() ? "" : ", ") + t;
+  return names.empty() ? "none" : names;
+}
+
+}  // namespace
+
+EditReport filter_recording(const std::string& in, const std::string& out, const FilterOptions& o) {
+  if (same_file(in, out)) throw usage_error("the output must be another file than the input '" + in + "'");
+  EditReport r;
+  // The recording's span first (its first and last log times), for the relative range.
+  {
+    RecordingReader all(in);
+    RecordedMessage m;
+    bool first = true;
+    while (all.next(m)) {
+      if (first) r.input_first_log_ns = m.log_time_ns;
+      first = false;
+      r.input_last_log_ns = m.log_time_ns;
+    }
+    if (first) throw usage_error("'" + in + "' holds no readable message");
+  }
+  const double length_s = static_cast<double>(r.input_last_log_ns - r.input_first_log_ns) * 1e-9;
+  const auto at = [&](double s) { return r.input_first_log_ns + static_cast<uint64_t>(s * 1e9); };
+  ReadOptions ro;
+  ro.topics = o.topics;
+  if (o.start_s) {
+    if (*o.start_s < 0 || *o.start_s > length_s) {
+      throw usage_error("--start " + format::fixed(*o.start_s, 3) + " s is outside the recording (" +
+                        format::fixed(length_s, 3) + " s long)");
+    }
+    ro.start_ns = at(*o.start_s);
+  }
+  if (o.end_s) {
+    if (*o.end_s <= (o.start_s ? *o.start_s : 0.0)) {
+      throw usage_error("--end " + format::fixed(*o.end_s, 3) + " s is not after the start");
+    }
+    ro.end_ns = at(*o.end_s);
+  }
+  RecordingReader reader(in, ro);
+  McapWriter w(out, writer_options(o.compression));
+  ChannelCopier channels(w);
+  RecordedMessage m;
+  while (reader.next(m)) {
+    if (r.total() == 0) r.first_log_ns = m.log_time_ns;
+    r.last_log_ns = m.log_time_ns;
+    w.write(channels.channel(*m.topic, in), m.sequence, m.log_time_ns, m.publish_time_ns, m.data);
+    ++r.messages[m.topic->topic];
+  }
+  for (const auto& [name, values] : reader.report().metadata) w.add_metadata(name, values);
+  w.close();
+  add_problems(r, in, reader.report());
+  if (r.total() == 0) {
+    std::error_code ec;
+    fs::remove(out, ec);
+    bool any_topic = false;
+    for (const auto& [id, t] : reader.topics()) any_topic = any_topic || o.topics.selected(t.topic);
+    if (!any_topic) throw usage_error("no topic of '" + in + "' is selected; it has: " + topics_of(in));
+    throw usage_error("no message of the selected topics lies in the range");
+  }
+  return r;
+}
+
+EditReport merge_recordings(const std::vector<std::string>& inputs, const std::string& out, Compression c) {
+  if (inputs.size() < 2) throw usage_error("merge needs at least two recordings");
+  for (const auto& in : inputs) {
+    if (same_file(in, out)) throw usage_error("the output must be another file than the input '" + in + "'");
+  }
+  std::vector<std::unique_ptr<RecordingReader>> readers;
+  for (const auto& in : inputs) readers.push_back(std::make_unique<RecordingReader>(in));
+  McapWriter w(out, writer_options(c));
+  ChannelCopier channels(w);
+  EditReport r;
+  // The next message of each input; the earliest goes out (ties: the earlier input first).
+  std::vector<RecordedMessage> head(readers.size());
+  std::vector<bool> live(readers.size());
+  for (size_t i = 0; i < readers.size(); ++i) live[i] = readers[i]->next(head[i]);
+  for (;;) {
+    size_t best = readers.size();
+    for (size_t i = 0; i < readers.size(); ++i) {
+      if (live[i] && (best == readers.size() || head[i].log_time_ns < head[best].log_time_ns)) best = i;
+    }
+    if (best == readers.size()) break;
+    const RecordedMessage& m = head[best];
+    if (r.total() == 0) r.first_log_ns = m.log_time_ns;
+    r.last_log_ns = m.log_time_ns;
+    w.write(channels.channel(*m.topic, inputs[best]), m.sequence, m.log_time_ns, m.publish_time_ns, m.data);
+    ++r.messages[m.topic->topic];
+    live[best] = readers[best]->next(head[best]);
+  }
+  std::map<std::string, std::map<std::string, std::string>> written;
+  for (size_t i = 0; i < readers.size(); ++i) {
+    add_problems(r, inputs[i], readers[i]->report());
+    for (const auto& [name, values] : readers[i]->report().metadata) {
+      auto it = written.find(name);
+      if (it != written.end() && it->second == values) continue;
+      const std::string key = it == written.end() ? name : name + "@" + fs::path(inputs[i]).filename().string();
+      written[key] = values;
+      w.add_metadata(key, values);
+    }
+  }
+  w.close();
+  return r;
+}
+
+std::string format_edit(const EditReport& r, const std::string& out) {
+  std::ostringstream s;
+  s << "wrote " << out << ": " << r.total() << " messages of " << r.messages.size() << " topics, "
+    << format::fixed(static_cast<double>(r.last_log_ns - r.first_log_ns) * 1e-9, 3) << " s";
+  if (r.input_first_log_ns != 0 && r.first_log_ns >= r.input_first_log_ns) {
+    s << " (from " << format::fixed(static_cast<double>(r.first_log_ns - r.input_first_log_ns) * 1e-9, 3)
+      << " to " << format::fixed(static_cast<double>(r.last_log_ns - r.input_first_log_ns) * 1e-9, 3)
+      << " s of the input)";
+  }
+  s << "\n";
+  for (const auto& [topic, n] : r.messages) s << "  " << topic << ": " << n << "\n";
+  for (const auto& p : r.problems) s << "  input problem (skipped): " << p << "\n";
+  return s.str();
+}
+
+}  // namespace argus::record
