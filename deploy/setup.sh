@@ -13,6 +13,8 @@ PACKAGES=(
   libeigen3-dev libopencv-dev
   # configuration (protobuf text format) and command line
   libprotobuf-dev protobuf-compiler libcli11-dev nlohmann-json3-dev
+  # the YAML flow form of samples typed on the command line (argus topic pub)
+  libyaml-cpp-dev
   # recordings: chunk compression
   libzstd-dev liblz4-dev zlib1g-dev
   # DDS Security keystores (deploy/security/make_keystore.sh, common/dds/security) and the

@@ -1,6 +1,7 @@
 #include "common/introspect/topic_tools.hpp"
 
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -13,51 +14,13 @@
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/raw_type.hpp"
 #include "common/dds/security.hpp"
+#include "common/introspect/json_fields.hpp"
+#include "common/introspect/observer.hpp"
 #include "common/introspect/rate_meter.hpp"
 
 namespace argus::introspect {
 using namespace std::chrono_literals;
 
-namespace {
-
-// A participant that listens to discovery, for one tool run.
-struct Observer {
-  explicit Observer(uint32_t domain, const std::string& name)
-      : participant([&] {
-          dds::ParticipantOptions o;
-          o.domain_id = domain;
-          o.name = name;
-          o.listener = &monitor;
-          o.participant_profile = qos::kParticipantUdp;  // a look must never crash the looker
-          o.security_identity = dds::resolve_identity("", "tools");  // with a keystore
-          return o;
-        }()) {}
-  dds::DiscoveryMonitor monitor;  // declared first: outlives the participant
-  dds::Participant participant;
-};
-
-std::string join(const std::set<std::string>& s) {
-  std::string out;
-  for (const auto& x : s) out += (out.empty() ? "" : ", ") + x;
-  return out.empty() ? "-" : out;
-}
-
-std::chrono::milliseconds ms(double s) {
-  return std::chrono::milliseconds(static_cast<int64_t>(s * 1000.0));
-}
-
-std::string wait_for_type(Observer& obs, const std::string& topic, double wait_s) {
-  const auto type = obs.monitor.wait_for_writer(topic, ms(wait_s));
-  if (!type) {
-    throw runtime_error("no writer of '" + topic + "' appeared on domain " +
-                        std::to_string(obs.participant.domain_id()) + " within " +
-                        std::to_string(static_cast<int>(wait_s)) +
-                        " s (see `argus topic list`)");
-  }
-  return *type;
-}
-
-}  // namespace
 
 int list_topics(const ListOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
   Observer obs(o.domain, "argus-topic-list");
@@ -141,12 +104,37 @@ int echo_topic(const EchoOptions& o, app::ShutdownSignal& shutdown, std::ostream
     throw runtime_error("type " + type_name + " of '" + o.topic + "' is not described by the IDL in " +
                         paths::idl_dir() + " (set ARGUS_IDL_DIR)");
   }
+  if (!o.field.empty()) check_field_path(*type, o.field);
   std::vector<uint8_t> bytes;
+  std::vector<std::string> columns;  // --csv: from the first sample
   uint64_t printed = 0, undecodable = 0;
   while (!shutdown.requested() && (o.count == 0 || printed < o.count)) {
     if (!tap.take(bytes, 100ms)) continue;
     try {
-      out << idl::cdr_to_json(*type, bytes, o.json).dump() << "\n" << std::flush;
+      json v = idl::cdr_to_json(*type, bytes, o.json);
+      if (o.no_arrays) v = without_arrays(v);
+      if (!o.field.empty()) v = select_field(v, o.field);
+      if (o.csv) {
+        const auto cells = flatten(v, o.field.empty() ? "value" : o.field);
+        if (columns.empty()) {
+          std::string header;
+          for (const auto& [name, x] : cells) {
+            columns.push_back(name);
+            header += (header.empty() ? "" : ",") + csv_field(name);
+          }
+          out << header << "\n";
+        }
+        std::map<std::string, const json*> by_name;
+        for (const auto& [name, x] : cells) by_name[name] = &x;
+        std::string row;
+        for (size_t i = 0; i < columns.size(); ++i) {
+          const auto it = by_name.find(columns[i]);
+          row += (i == 0 ? "" : ",") + (it == by_name.end() ? std::string() : csv_field(*it->second));
+        }
+        out << row << "\n" << std::flush;
+      } else {
+        out << v.dump() << "\n" << std::flush;
+      }
       ++printed;
     } catch (const Error& e) {
       ++undecodable;

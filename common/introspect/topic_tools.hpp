@@ -57,8 +57,12 @@ struct EchoOptions {
   uint64_t count = 0;        ///< exit after this many messages (0 = until a signal)
   double wait_s = 10.0;      ///< how long to wait for a writer of the topic
   idl::JsonOptions json;
+  std::string field;         ///< print only this field ("header.stamp_ns", "tracks[0].id")
+  bool csv = false;          ///< flat columns with a header line instead of JSON
+  bool no_arrays = false;    ///< leave arrays and byte sequences out
 };
-/// Prints each message of `topic` as one line of JSON. Exit code 1 if no writer appeared.
+/// Prints each message of `topic` as one line of JSON (or CSV). Throws argus::Error when no
+/// writer appears or the field is not one of the type's.
 int echo_topic(const EchoOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
 
 struct HzOptions {
@@ -71,5 +75,48 @@ struct HzOptions {
 };
 /// Prints the rate of `topic` every print period. Exit code 1 if no writer appeared.
 int hz_topic(const HzOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
+
+struct PubOptions {
+  uint32_t domain = 0;
+  std::string topic;
+  std::string sample;        ///< JSON or YAML flow text of the sample
+  std::string type;          ///< "" = learn it from discovery (a writer or reader of the topic)
+  double rate_hz = 1.0;
+  bool once = false;         ///< one sample, acknowledged, then exit
+  uint64_t count = 0;        ///< exit after this many (0 = until a signal; --once = 1)
+  int wait_matched = -1;     ///< readers to wait for before the first sample (-1: 1 with --once, else 0)
+  double wait_s = 10.0;      ///< how long to wait for the type and the readers
+};
+/// Publishes a sample of any IDL type, given as field values, through a reliable
+/// transient-local writer (every reader kind matches). Throws argus::Error (usage) naming the
+/// field that does not fit the type.
+int pub_topic(const PubOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
+
+struct InfoOptions {
+  uint32_t domain = 0;
+  std::string topic;
+  bool verbose = false;      ///< every writer and reader with its QoS
+  bool json = false;
+  double wait_s = 2.0;       ///< how long to listen to discovery
+};
+/// The topic's type, writers and readers (with -v their QoS), and every writer-reader pair
+/// that cannot match with the policy why. Exit code 1 when such a pair exists, 0 otherwise.
+int info_topic(const InfoOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
+
+struct StatsOptions {
+  uint32_t domain = 0;
+  std::string topic;
+  size_t window = 100;
+  double print_period_s = 1.0;
+  uint64_t count = 0;        ///< exit after this many messages (0 = until a signal)
+  double wait_s = 10.0;
+  bool json = false;         ///< one JSON object per print
+};
+/// `argus topic delay`: per print, the latency from the sample's header stamp to its receipt
+/// and from the writer's write to its receipt (DDS source timestamp), mean/min/max/std over the
+/// window. Stamps in simulation time (lockstep) are named as such instead of a delay.
+int delay_topic(const StatsOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
+/// `argus topic bw`: bytes per second and sample sizes (mean/min/max) over the window.
+int bw_topic(const StatsOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
 
 }  // namespace argus::introspect
