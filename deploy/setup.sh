@@ -22,6 +22,8 @@ PACKAGES=(
   openssl libssl-dev iproute2
   # tests and benchmarks; libfaketime steps the wall clock of a scenario in the clock-step test
   libgtest-dev libgmock-dev libbenchmark-dev libfaketime
+  # the terminal the monitor's test looks at (argus monitor in tmux: send-keys, capture-pane)
+  tmux
   # real test data: vtest.avi, tree.avi, rubberwhale1/2.png
   opencv-doc
   # the argus Python module (python/) and its tests: pybind11, the system Python's headers,

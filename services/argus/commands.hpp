@@ -13,8 +13,11 @@ using Command = std::function<int()>;
 /// argus launch MANIFEST [--domain N] [--record FILE] [--run-root DIR] [--set F=V]
 Command add_launch(CLI::App& app);
 
-/// argus topic list | echo TOPIC | hz TOPIC
+/// argus topic list | echo | hz | pub | info | delay | bw
 Command add_topic(CLI::App& app);
+
+/// argus monitor: one refreshed screen of every topic and service
+Command add_monitor(CLI::App& app);
 
 /// argus bag info FILE | diff A B | recover FILE -o OUT
 Command add_bag(CLI::App& app);

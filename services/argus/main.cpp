@@ -1,7 +1,8 @@
 // argus: the command-line front of the system.
 //
 //   argus launch deploy/demo/launch.pbtxt     run a scenario (multi-process)
-//   argus topic list | echo T | hz T          look at a running system
+//   argus topic list | echo T | hz T | pub | info | delay | bw   look at a running system
+//   argus monitor                             every topic's rate and every service's status, refreshed
 //   argus flow A.png B.png --out F.flo        optical flow between two frames
 //   argus kinematics tolerance --head H --plans P   tolerance plans of a stereo head
 //   argus report mission RUN.mcap -o MAP.png  what a recorded UAV mission did, as a picture
@@ -28,9 +29,11 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, argus::cli::Command>> commands;
   auto* launch = app.add_subcommand("launch", "Run the processes of a scenario manifest");
   commands.emplace_back(launch, argus::cli::add_launch(*launch));
-  auto* topic = app.add_subcommand("topic", "Look at a running system: list, echo, hz");
+  auto* topic = app.add_subcommand("topic", "Look at a running system: list, echo, hz, pub, info, delay, bw");
   commands.emplace_back(topic, argus::cli::add_topic(*topic));
-  auto* bag = app.add_subcommand("bag", "Recordings (MCAP): info, diff, record, recover");
+  auto* monitor = app.add_subcommand("monitor", "One screen of a running system, refreshed: topics and services");
+  commands.emplace_back(monitor, argus::cli::add_monitor(*monitor));
+  auto* bag = app.add_subcommand("bag", "Recordings (MCAP): info, diff, record, recover, export, filter, merge");
   commands.emplace_back(bag, argus::cli::add_bag(*bag));
   auto* flow = app.add_subcommand("flow", "Optical flow between two frames: .flo + colour PNG, or LK tracks");
   commands.emplace_back(flow, argus::cli::add_flow(*flow));

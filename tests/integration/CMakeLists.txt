@@ -9,7 +9,7 @@ target_compile_definitions(camera_integration_test PRIVATE
 add_dependencies(camera_integration_test argus argus-camera argus-image-probe)
 
 argus_add_gtest(NAME launch_integration_test
-  SOURCES launch_test.cpp manifest_test.cpp topic_tools_test.cpp
+  SOURCES launch_test.cpp manifest_test.cpp topic_tools_test.cpp monitor_test.cpp
   LIBS argus_test_support LABELS integration)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(launch_integration_test PRIVATE nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include "common/core/error.hpp"
 #include "common/dds/discovery.hpp"
 #include "common/introspect/json_fields.hpp"
+#include "common/introspect/monitor.hpp"
 
 namespace argus::introspect {
 namespace {
@@ -80,6 +81,35 @@ TEST(QosMatching, TheRequestedOfferedRulesNameThePolicy) {
   EXPECT_EQ(*dds::incompatible_policy(w, r), "PARTITION: no partition in common");
   r.partitions = {"b", "a"};
   EXPECT_FALSE(dds::incompatible_policy(w, r));
+}
+
+}  // namespace
+}  // namespace argus::introspect
+
+namespace argus::introspect {
+namespace {
+
+TEST(MonitorScreen, OneLinePerTopicAndServiceWithTheirFigures) {
+  MonitorSnapshot s;
+  s.domain = 45;
+  s.clock = "12:00:01";
+  s.topics.push_back({"camera/image", "argus::msg::Image", 1, 2, 30.0, 33.18, 0.41, 300, 2});
+  s.services.push_back({"camera", "RUNNING", "publishing", 1234, 0, 300, 0, 0, 0.5});
+  s.services.push_back({"tracker", "RUNNING", "tracking", 1235, 300, 300, 1, 0, 7.0});
+  const std::string screen = render_monitor(s, 200);
+  EXPECT_NE(screen.find("argus monitor  domain 45  12:00:01  1 topics, 2 services"), std::string::npos) << screen;
+  const auto row = screen.find("camera/image");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = screen.substr(row, screen.find('\n', row) - row);
+  EXPECT_NE(line.find("30.0"), std::string::npos) << line;
+  EXPECT_NE(line.find("33.18"), std::string::npos) << line;
+  EXPECT_NE(line.find("0.41"), std::string::npos) << line;
+  EXPECT_NE(line.find("1/2"), std::string::npos) << line;
+  EXPECT_NE(screen.find("tracker               RUNNING?"), std::string::npos) << screen;  // no heartbeat for 7 s
+  const std::string narrow = render_monitor(s, 40);
+  for (size_t at = 0, next; (next = narrow.find('\n', at)) != std::string::npos; at = next + 1) {
+    EXPECT_LE(next - at, 40u);  // every line cut at the width
+  }
 }
 
 }  // namespace
