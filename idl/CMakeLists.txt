@@ -1,6 +1,6 @@
 # The wire contract. One IDL file per domain; every message starts with a Header.
 set(ARGUS_IDL_FILES header.idl geometry.idl sensor.idl system.idl vehicle.idl head.idl truth.idl navigation.idl
-  surveillance.idl gaze.idl)
+  surveillance.idl gaze.idl record.idl)
 argus_idl_library(NAME argus_msgs FILES ${ARGUS_IDL_FILES})
 
 # The recorder stores each type's IDL text (MCAP schema encoding omgidl): ship the files.

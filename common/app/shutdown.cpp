@@ -64,4 +64,31 @@ void ShutdownSignal::run() {
   }
 }
 
+SignalEvent::SignalEvent(int signal_number) : signal_(signal_number) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, signal_);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  thread_ = std::thread([this, set] {
+    // This thread takes only its own signal: every other asynchronous one (SIGTERM before a
+    // ShutdownSignal blocked it, ...) goes to a thread that handles it.
+    sigset_t all;
+    sigfillset(&all);
+    for (const int sync : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGABRT}) sigdelset(&all, sync);
+    pthread_sigmask(SIG_BLOCK, &all, nullptr);
+    for (;;) {
+      int sig = 0;
+      if (sigwait(&set, &sig) != 0) continue;
+      if (closing_.load()) return;
+      count_.fetch_add(1);
+    }
+  });
+}
+
+SignalEvent::~SignalEvent() {
+  closing_.store(true);
+  pthread_kill(thread_.native_handle(), signal_);  // wakes sigwait()
+  thread_.join();
+}
+
 }  // namespace argus::app

@@ -43,4 +43,24 @@ class ShutdownSignal {
   std::thread thread_;
 };
 
+/// Another signal as an event (argus-record: SIGUSR1 asks for a snapshot). Like
+/// ShutdownSignal it blocks the signal in the calling thread and takes it with sigwait() in a
+/// thread of its own: create it in main() before any other thread (a ShutdownSignal's too),
+/// or a thread without the mask takes the signal and its default action ends the process.
+class SignalEvent {
+ public:
+  explicit SignalEvent(int signal_number);
+  ~SignalEvent();
+  SignalEvent(const SignalEvent&) = delete;
+  SignalEvent& operator=(const SignalEvent&) = delete;
+  /// Signals received since the last call (0 if none).
+  [[nodiscard]] int take() { return count_.exchange(0); }
+
+ private:
+  int signal_;
+  std::atomic<int> count_{0};
+  std::atomic<bool> closing_{false};
+  std::thread thread_;
+};
+
 }  // namespace argus::app

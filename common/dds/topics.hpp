@@ -39,6 +39,7 @@ inline constexpr const char* kTruthTarget = "truth/target";             // argus
 // system.idl
 inline constexpr const char* kServiceStatus = "system/status";          // argus::msg::ServiceStatus
 inline constexpr const char* kStepDone = "system/step_done";            // argus::msg::StepDone
+inline constexpr const char* kRecordTrigger = "system/record_trigger";  // argus::msg::RecordTrigger
 inline constexpr const char* kClock = "system/clock";                   // argus::msg::Clock
 
 }  // namespace argus::topics
@@ -61,6 +62,7 @@ inline constexpr const char* kPeopleTruth = "argus::msg::PeopleTruth";
 inline constexpr const char* kTargetTruth = "argus::msg::TargetTruth";
 inline constexpr const char* kServiceStatus = "argus::msg::ServiceStatus";
 inline constexpr const char* kStepDone = "argus::msg::StepDone";
+inline constexpr const char* kRecordTrigger = "argus::msg::RecordTrigger";
 inline constexpr const char* kClock = "argus::msg::Clock";
 
 }  // namespace argus::type_names

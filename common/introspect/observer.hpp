@@ -8,6 +8,8 @@
 #include <string>
 
 #include "common/core/error.hpp"
+#include "common/core/format.hpp"
+#include "common/core/time.hpp"
 #include "common/dds/discovery.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/qos_profiles.hpp"

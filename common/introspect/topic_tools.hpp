@@ -119,4 +119,14 @@ int delay_topic(const StatsOptions& options, app::ShutdownSignal& shutdown, std:
 /// `argus topic bw`: bytes per second and sample sizes (mean/min/max) over the window.
 int bw_topic(const StatsOptions& options, app::ShutdownSignal& shutdown, std::ostream& out);
 
+struct SnapshotRequest {
+  uint32_t domain = 0;
+  std::string recorder;       ///< "" = every recorder in snapshot mode
+  std::string reason = "argus bag snapshot";
+  double wait_s = 5.0;        ///< for a recorder to match
+};
+/// `argus bag snapshot`: a RecordTrigger on system/record_trigger, acknowledged. Throws
+/// argus::Error (runtime) when no recorder listens.
+int request_snapshot(const SnapshotRequest& request, std::ostream& out);
+
 }  // namespace argus::introspect

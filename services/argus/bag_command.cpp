@@ -1,4 +1,5 @@
-// argus bag info | diff | record | recover | export | filter | merge (common/record does the work).
+// argus bag info | diff | record | recover | export | filter | merge | snapshot (common/record and, for
+// snapshot, common/introspect do the work).
 
 #include <unistd.h>
 
@@ -15,6 +16,8 @@
 #include "common/record/bag_export.hpp"
 #include "common/record/bag_info.hpp"
 #include "common/record/mcap_reader.hpp"
+#include "common/dds/participant.hpp"
+#include "common/introspect/topic_tools.hpp"
 #include "services/argus/commands.hpp"
 
 namespace argus::cli {
@@ -32,6 +35,8 @@ Command add_bag(CLI::App& app) {
     std::optional<double> start_s, end_s;
     std::string compression = "zstd";
     std::vector<std::string> inputs;
+    std::optional<uint32_t> domain;
+    introspect::SnapshotRequest snapshot;
   };
   auto o = std::make_shared<Options>();
   auto* info = app.add_subcommand("info", "Topics, types, counts, rates, duration, size, lost counts");
@@ -82,10 +87,21 @@ Command add_bag(CLI::App& app) {
       ->check(CLI::IsMember({"zstd", "lz4", "none"}))->capture_default_str();
   merge->footer("Example: argus bag merge camera.mcap tracks.mcap -o both.mcap\n"
                 "A topic in several files is one channel; it must have one type.");
+  auto* snap = app.add_subcommand("snapshot", "Ask the recorders in snapshot mode to write what they hold now");
+  snap->add_option("--domain", o->domain, "DDS domain (default: ARGUS_DOMAIN, else 0)")->check(CLI::Range(0, 232));
+  snap->add_option("--recorder", o->snapshot.recorder, "Only this recorder (its name; default: every one)");
+  snap->add_option("--reason", o->snapshot.reason, "Kept in the snapshot's metadata")->capture_default_str();
+  snap->add_option("--wait", o->snapshot.wait_s, "Seconds to wait for a recorder")->capture_default_str();
+  snap->footer("Example: argus-record -o run.mcap --snapshot-seconds 30 &  ...  argus bag snapshot --reason "
+               "'lost the walker'\n-> run_snapshot_000.mcap with the last 30 s (kill -USR1 <pid> does the same).");
   auto* rec = app.add_subcommand("record", "Same as argus-record (all its options pass through)");
   rec->allow_extras();
   rec->prefix_command();
-  return [o, info, diff, rec, exp, filt, merge]() -> int {
+  return [o, info, diff, rec, exp, filt, merge, snap]() -> int {
+    if (snap->parsed()) {
+      o->snapshot.domain = dds::resolve_domain(o->domain, 0);
+      return introspect::request_snapshot(o->snapshot, std::cout);
+    }
     if (filt->parsed()) {
       record::FilterOptions fo;
       fo.topics = TopicFilter(o->topics, o->regex, o->exclude);

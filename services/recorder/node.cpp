@@ -6,10 +6,12 @@
 
 #include "common/app/service_cli.hpp"
 #include "common/core/error.hpp"
+#include "common/core/format.hpp"
 #include "common/core/install_paths.hpp"
 #include "common/core/log.hpp"
 #include "common/core/time.hpp"
 #include "common/dds/qos_profiles.hpp"
+#include "common/dds/topics.hpp"
 #include "services/recorder/core/publish_time.hpp"
 
 namespace argus::recorder {
@@ -22,6 +24,13 @@ std::string part_path(const std::string& output, int index, bool splitting) {
   const fs::path p(output);
   std::ostringstream name;
   name << p.stem().string() << "_" << std::setw(3) << std::setfill('0') << index << p.extension().string();
+  return (p.parent_path() / name.str()).string();
+}
+
+std::string snapshot_path(const std::string& output, int index) {
+  const fs::path p(output);
+  std::ostringstream name;
+  name << p.stem().string() << "_snapshot_" << std::setw(3) << std::setfill('0') << index << p.extension().string();
   return (p.parent_path() / name.str()).string();
 }
 
@@ -64,16 +73,26 @@ dds::ParticipantOptions options(const config::RecorderConfig& cfg, uint32_t doma
 }  // namespace
 
 RecorderNode::RecorderNode(const config::RecorderConfig& cfg, uint32_t domain,
-                           app::ShutdownSignal& shutdown)
+                           app::ShutdownSignal& shutdown, app::SignalEvent* snapshot_signal)
     : cfg_(cfg),
       shutdown_(shutdown),
       filter_({cfg.topics().begin(), cfg.topics().end()}, cfg.include_regex(), cfg.exclude_regex()),
       status_participant_(options(cfg, domain, "", nullptr)),
       status_(status_participant_, cfg.name(), cfg.dds().status_period_s()),
-      raw_participant_(options(cfg, domain, "_raw", &monitor_)) {
+      raw_participant_(options(cfg, domain, "_raw", &monitor_)),
+      snapshot_signal_(snapshot_signal) {
   registry_.load_folder(paths::idl_dir());
   (void)record::parse_compression(cfg_.compression());  // checked before any file exists
-  open_file();
+  if (snapshot_mode()) {
+    buffer_ = std::make_unique<SnapshotBuffer>(static_cast<uint64_t>(time::s_to_ns(cfg_.snapshot_s())),
+                                               static_cast<uint64_t>(cfg_.snapshot_max_mib()) << 20);
+    trigger_ = std::make_unique<dds::Reader<msg::RecordTriggerPubSubType>>(
+        status_participant_, topics::kRecordTrigger, qos::kStateStream, dds::ReaderOptions{16});
+    status_.set_state(msg::SERVICE_READY, "keeping the last " + format::fixed(cfg_.snapshot_s(), 1) +
+                                              " s for a snapshot (" + snapshot_path(cfg_.output(), 0) + " ...)");
+    return;
+  }
+  open_file(part_path(cfg_.output(), 0, cfg_.split_size_mib() > 0 || cfg_.split_duration_s() > 0));
   status_.set_state(msg::SERVICE_READY, "recording to " + cfg_.output());
 }
 
@@ -82,9 +101,7 @@ RecorderNode::~RecorderNode() {
   subs_.clear();
 }
 
-void RecorderNode::open_file() {
-  const bool splitting = cfg_.split_size_mib() > 0 || cfg_.split_duration_s() > 0;
-  const std::string path = part_path(cfg_.output(), part_, splitting);
+void RecorderNode::open_file(const std::string& path) {
   record::WriterOptions wo;
   wo.library = "argus-record";
   wo.compression = record::parse_compression(cfg_.compression());
@@ -98,11 +115,13 @@ void RecorderNode::open_file() {
   ARGUS_INFO("recording to " << path);
 }
 
-void RecorderNode::close_file() {
+void RecorderNode::close_file(const std::map<std::string, uint64_t>* stored) {
   if (!writer_) return;
   std::map<std::string, std::string> counts;
   for (const auto& [topic, sub] : subs_) {
-    counts["stored." + topic] = std::to_string(sub.summary.stored);
+    uint64_t n = sub.summary.stored;
+    if (stored != nullptr) n = stored->count(topic) != 0 ? stored->at(topic) : 0;
+    counts["stored." + topic] = std::to_string(n);
     counts["lost." + topic] = std::to_string(sub.reader->dropped() + sub.reader->lost());
   }
   counts["clock_steps"] = std::to_string(file_steps_.size());
@@ -165,8 +184,13 @@ size_t RecorderNode::drain() {
       std::optional<int64_t> stamp;
       if (sub.idl) stamp = leading_stamp_ns(*sub.idl, sample.bytes);
       const auto publish_time = static_cast<uint64_t>(stamp.value_or(meta.source_timestamp_ns));
-      const int ch = channel_for(topic, sub);
-      writer_->write(static_cast<uint16_t>(ch), sub.sequence++, log_time, publish_time, sample.bytes);
+      if (buffer_) {
+        buffer_->add({topic, sub.sequence++, log_time, publish_time, std::move(sample.bytes)});
+        sample.bytes = {};
+      } else {
+        const int ch = channel_for(topic, sub);
+        writer_->write(static_cast<uint16_t>(ch), sub.sequence++, log_time, publish_time, sample.bytes);
+      }
       ++sub.summary.stored;
       sub.summary.bytes += sample.bytes.size();
       status_.add_in();
@@ -174,6 +198,29 @@ size_t RecorderNode::drain() {
     }
   }
   return n;
+}
+
+void RecorderNode::write_snapshot(const std::string& reason) {
+  const std::string path = snapshot_path(cfg_.output(), snapshots_++);
+  open_file(path);
+  std::map<std::string, uint64_t> stored;
+  for (const BufferedSample& b : buffer_->samples()) {
+    const int ch = channel_for(b.topic, subs_.at(b.topic));
+    writer_->write(static_cast<uint16_t>(ch), b.sequence, b.log_time_ns, b.publish_time_ns, b.bytes);
+    ++stored[b.topic];
+  }
+  const auto& samples = buffer_->samples();
+  const double span_s =
+      samples.empty() ? 0.0 : static_cast<double>(samples.back().log_time_ns - samples.front().log_time_ns) * 1e-9;
+  writer_->add_metadata("argus.snapshot", {{"reason", reason},
+                                           {"window_s", format::fixed(cfg_.snapshot_s(), 3)},
+                                           {"span_s", format::fixed(span_s, 3)},
+                                           {"messages", std::to_string(samples.size())},
+                                           {"pushed_out", std::to_string(buffer_->pushed_out())}});
+  close_file(&stored);
+  ARGUS_INFO("snapshot " << path << ": " << samples.size() << " messages, " << format::fixed(span_s, 2) << " s ("
+                         << reason << ")");
+  status_.set_state(msg::SERVICE_RUNNING, "snapshot " + path + " written (" + reason + ")");
 }
 
 RecordSummary RecorderNode::run() {
@@ -197,6 +244,24 @@ RecordSummary RecorderNode::run() {
         discover();
       }
       const size_t got = drain();
+      if (buffer_) {
+        // Asked for a snapshot: by a signal, or by a RecordTrigger naming this recorder (or none).
+        std::optional<std::string> reason;
+        if (snapshot_signal_ != nullptr && snapshot_signal_->take() > 0) reason = "signal";
+        msg::RecordTrigger t;
+        while (trigger_->take(t)) {
+          if (t.recorder().size() == 0 || t.recorder().to_string() == cfg_.name()) {
+            reason = t.reason().size() == 0 ? std::string("record trigger") : t.reason().to_string();
+          }
+        }
+        if (reason && !stopping) write_snapshot(*reason);
+        if (stopping) {
+          if (got == 0) break;
+          continue;
+        }
+        if (got == 0) shutdown_.wait_for(5ms);
+        continue;
+      }
       if (now - last_flush >= flush_period) {
         // Chunks reach the disk at least every flush period: a kill -9 loses at most that.
         writer_->flush_chunk();
@@ -209,7 +274,7 @@ RecordSummary RecorderNode::run() {
       if (!stopping && (split_size || split_time)) {
         close_file();
         ++part_;
-        open_file();
+        open_file(part_path(cfg_.output(), part_, true));
       }
       if (stopping) {
         // Take what already arrived, then finish the file.

@@ -15,8 +15,11 @@
 #include "common/idl/idl_types.hpp"
 #include "common/record/mcap_writer.hpp"
 #include "recorder.pb.h"
+#include "argus/msg/recordPubSubTypes.h"
 #include "common/core/time.hpp"
 #include "common/core/topic_filter.hpp"
+#include "common/dds/reader.hpp"
+#include "services/recorder/core/snapshot_buffer.hpp"
 
 namespace argus::recorder {
 
@@ -38,13 +41,17 @@ struct RecordSummary {
 
 /// "<stem>_<NNN><ext>" for part `index` when splitting, `output` itself otherwise.
 [[nodiscard]] std::string part_path(const std::string& output, int index, bool splitting);
+/// "<stem>_snapshot_<NNN><ext>": the file of snapshot `index`.
+[[nodiscard]] std::string snapshot_path(const std::string& output, int index);
 
 /// The table printed at the end of a recording.
 [[nodiscard]] std::string format_summary(const RecordSummary& s);
 
 class RecorderNode {
  public:
-  RecorderNode(const config::RecorderConfig& cfg, uint32_t domain, app::ShutdownSignal& shutdown);
+  /// `snapshot_signal` (may be null): a signal that asks for a snapshot in snapshot mode.
+  RecorderNode(const config::RecorderConfig& cfg, uint32_t domain, app::ShutdownSignal& shutdown,
+               app::SignalEvent* snapshot_signal = nullptr);
   ~RecorderNode();
   /// Records until a stop signal (or a write failure).
   RecordSummary run();
@@ -60,8 +67,11 @@ class RecorderNode {
   };
   void discover();
   size_t drain();
-  void open_file();
-  void close_file();
+  void open_file(const std::string& path);
+  /// `stored`: per-topic counts of this file (snapshots); default: every sample so far.
+  void close_file(const std::map<std::string, uint64_t>* stored = nullptr);
+  void write_snapshot(const std::string& reason);
+  [[nodiscard]] bool snapshot_mode() const { return cfg_.snapshot_s() > 0; }
   int channel_for(const std::string& topic, Subscription& sub);
 
   config::RecorderConfig cfg_;
@@ -73,6 +83,10 @@ class RecorderNode {
   dds::StatusPublisher status_;
   dds::Participant raw_participant_;        // raw readers (one type support per type name)
   std::map<std::string, Subscription> subs_;
+  app::SignalEvent* snapshot_signal_ = nullptr;
+  std::unique_ptr<dds::Reader<msg::RecordTriggerPubSubType>> trigger_;  // snapshot mode only
+  std::unique_ptr<SnapshotBuffer> buffer_;
+  int snapshots_ = 0;
   std::unique_ptr<record::McapWriter> writer_;
   std::map<std::string, uint16_t> schema_ids_;  // per file
   int part_ = 0;

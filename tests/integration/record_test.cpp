@@ -21,6 +21,7 @@
 #include "argus/msg/sensorPubSubTypes.h"
 #include "common/core/checksum.hpp"
 #include "common/core/time.hpp"
+#include "common/record/bag_info.hpp"
 #include "common/record/mcap_reader.hpp"
 #include "tests/support/scenario.hpp"
 
@@ -254,6 +255,58 @@ TEST(Record, FileSystemFullGivesAClearErrorARecoverableFileAndExitOne) {
   EXPECT_GE(images.size(), 5u) << "complete chunks before the limit are kept";
   EXPECT_LE(fs::file_size(file), 3u << 20);
   for (size_t i = 1; i < images.size(); ++i) EXPECT_GT(images[i].seq, images[i - 1].seq);
+}
+
+TEST(Record, SnapshotModeWritesTheLastSecondsWhenAskedByTopicOrSignal) {
+  const std::string topic = unique_name("snap") + "/image";
+  const std::string dir = temp_dir("argus_snapshot");
+  const std::string manifest =
+      "process {\n"
+      "  name: \"camera\"\n"
+      "  binary: \"argus-camera\"\n"
+      "  args: [\"--topic\", \"" + topic + "\", \"--rate\", \"25\"]\n"
+      "}\n"
+      "process {\n"
+      "  name: \"recorder\"\n"
+      "  binary: \"argus-record\"\n"
+      "  args: [\"-o\", \"" + dir + "/run.mcap\", \"--topics\", \"" + topic + "\", \"--snapshot-seconds\", \"1.5\"]\n"
+      "  ready { status: true timeout_s: 20 }\n"
+      "}\n";
+  Scenario s(write_temp_file("launch.pbtxt", manifest));
+  ASSERT_TRUE(s.wait_ready(30s)) << s.output();
+  ASSERT_TRUE(s.wait_for_output("recording '" + topic + "'", 20s)) << s.output();
+  std::this_thread::sleep_for(2500ms);  // more than the window has gone by
+  Process ask(binary_path("argus"), {"bag", "snapshot", "--domain", std::to_string(s.domain()), "--reason", "lost it"});
+  ASSERT_EQ(ask.wait(30s), 0) << ask.err();
+  ASSERT_TRUE(s.wait_for_output("snapshot " + dir + "/run_snapshot_000.mcap", 20s)) << s.output();
+  const auto pid = s.pid_of("recorder");
+  ASSERT_TRUE(pid);
+  ASSERT_EQ(::kill(*pid, SIGUSR1), 0);
+  ASSERT_TRUE(s.wait_for_output("snapshot " + dir + "/run_snapshot_001.mcap", 20s)) << s.output();
+  EXPECT_EQ(s.stop(), 0) << s.output();
+  s.expect_clean();
+  EXPECT_FALSE(fs::exists(dir + "/run.mcap"));  // nothing is written continuously
+  for (const auto& [file, reason] : {std::pair{"run_snapshot_000.mcap", "lost it"}, std::pair{"run_snapshot_001.mcap", "signal"}}) {
+    const record::BagInfo info = record::bag_info(dir + "/" + file);
+    EXPECT_TRUE(info.scan.complete) << file;
+    ASSERT_EQ(info.topics.size(), 1u) << file;
+    // The last 1.5 s of a 25 Hz camera: 37-38 frames (a busy machine may take a few late).
+    EXPECT_GE(info.topics[0].messages, 30u) << file;
+    EXPECT_LE(info.topics[0].messages, 39u) << file;
+    EXPECT_LE(info.duration_s(), 1.5) << file;
+    EXPECT_GE(info.duration_s(), 1.2) << file;
+    EXPECT_EQ(info.scan.metadata.at("argus.snapshot").at("reason"), reason) << file;
+    EXPECT_EQ(info.scan.metadata.at("argus.recorder").at("stored." + topic), std::to_string(info.topics[0].messages));
+    std::string check;
+    EXPECT_EQ(official_reader(dir + "/" + file, &check), 0) << check;
+  }
+}
+
+TEST(Record, SnapshotWithoutARecorderSaysHowToStartOne) {
+  DomainLease d;
+  Process ask(binary_path("argus"), {"bag", "snapshot", "--domain", std::to_string(d.id()), "--wait", "1"});
+  EXPECT_EQ(ask.wait(30s), 1);
+  EXPECT_NE(ask.err().find("argus-record --snapshot-seconds"), std::string::npos) << ask.err();
 }
 
 }  // namespace

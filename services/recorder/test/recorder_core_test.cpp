@@ -6,6 +6,7 @@
 #include "argus/msg/systemPubSubTypes.h"
 #include "common/core/error.hpp"
 #include "services/recorder/core/publish_time.hpp"
+#include "services/recorder/core/snapshot_buffer.hpp"
 #include "common/core/topic_filter.hpp"
 #include "services/recorder/node.hpp"
 
@@ -62,6 +63,31 @@ TEST(RecorderSummary, ListsEveryTopicWithStoredAndLost) {
   EXPECT_NE(text.find("305 messages from 2 topics"), std::string::npos) << text;
   EXPECT_NE(text.find("2 lost"), std::string::npos) << text;
   EXPECT_NE(text.find("camera/image"), std::string::npos) << text;
+}
+
+TEST(SnapshotBuffer, KeepsTheWindowOfLogTimeAndItsByteBound) {
+  SnapshotBuffer b(1'000'000'000, 10'000);
+  for (uint64_t i = 0; i < 30; ++i) b.add({"a", static_cast<uint32_t>(i), i * 100'000'000, 0, std::vector<uint8_t>(100)});
+  // Samples at 0.0 .. 2.9 s: the last second is 1.9 .. 2.9 s.
+  ASSERT_EQ(b.samples().size(), 11u);
+  EXPECT_EQ(b.samples().front().sequence, 19u);
+  EXPECT_EQ(b.samples().back().sequence, 29u);
+  EXPECT_EQ(b.aged_out(), 19u);
+  EXPECT_EQ(b.bytes(), 1100u);
+  // A burst of big samples inside the window: the byte bound lets the oldest go.
+  for (uint32_t i = 0; i < 5; ++i) b.add({"b", i, 2'950'000'000, 0, std::vector<uint8_t>(4000)});
+  EXPECT_LE(b.bytes(), 10'000u);
+  EXPECT_EQ(b.samples().back().topic, "b");
+  EXPECT_GT(b.pushed_out(), 0u);
+  // One sample larger than the bound is still kept (the newest always is).
+  b.add({"c", 0, 3'000'000'000, 0, std::vector<uint8_t>(20'000)});
+  ASSERT_EQ(b.samples().size(), 1u);
+  EXPECT_EQ(b.samples().front().topic, "c");
+}
+
+TEST(SnapshotPath, NamesTheSnapshotsBesideTheOutput) {
+  EXPECT_EQ(snapshot_path("/r/run.mcap", 0), "/r/run_snapshot_000.mcap");
+  EXPECT_EQ(snapshot_path("run.mcap", 12), "run_snapshot_012.mcap");
 }
 
 }  // namespace
