@@ -20,7 +20,9 @@ void RecordingReader::add_channel(const ChannelRecord& c) {
   if (t.type.empty() && s != schemas_.end()) t.type = s->second.name;
   selected_[c.id] = options_.topics.selected(c.topic);
   if (s != schemas_.end()) t.schema = s->second;
-  if (s == schemas_.end()) {
+  if (!options_.models) {
+    t.schema_problem = "not parsed (ReadOptions::models is off)";
+  } else if (s == schemas_.end()) {
     t.schema_problem = "no schema recorded for the channel";
   } else if (s->second.encoding != "omgidl") {
     t.schema_problem = "schema encoding '" + s->second.encoding + "' is not omgidl";
@@ -53,7 +55,8 @@ bool RecordingReader::pull() {
     const auto sel = selected_.find(m.channel_id);
     if (sel == selected_.end() || !sel->second) continue;  // not chosen, or its channel is unknown
     if (m.log_time_ns < options_.start_ns || m.log_time_ns >= options_.end_ns) continue;
-    heap_.push(Pending{m.log_time_ns, order_++, &topics_.at(m.channel_id), m, batch_.owner});
+    heap_.push(Pending{options_.log_time_order ? m.log_time_ns : 0, order_++, m.log_time_ns,
+                       &topics_.at(m.channel_id), m, batch_.owner});
   }
   return true;
 }
@@ -61,7 +64,9 @@ bool RecordingReader::pull() {
 bool RecordingReader::next(RecordedMessage& out) {
   // A message may go out once no batch still to come can hold an earlier one: the last batch
   // pulled starts after it (chunks start in non-decreasing time, see the header).
-  while (!exhausted_ && (heap_.empty() || last_batch_start_ns_ <= heap_.top().log_time_ns)) pull();
+  while (!exhausted_ && (heap_.empty() || (options_.log_time_order && last_batch_start_ns_ <= heap_.top().log_time_ns))) {
+    pull();
+  }
   if (heap_.empty()) return false;
   const Pending& p = heap_.top();
   out.topic = p.topic;

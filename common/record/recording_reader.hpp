@@ -49,6 +49,10 @@ struct ReadOptions {
   TopicFilter topics{{}, "", ""};        ///< default: every topic
   uint64_t start_ns = 0;                 ///< log times in [start, end)
   uint64_t end_ns = UINT64_MAX;
+  bool models = true;                    ///< parse the stored schemas (false: bytes only, e.g. replay)
+  /// false: file order, as written (a player that must keep a recording whose log times step
+  /// back as it is, and paces across the step).
+  bool log_time_order = true;
 };
 
 class RecordingReader {
@@ -64,13 +68,14 @@ class RecordingReader {
 
  private:
   struct Pending {
+    uint64_t key_ns;  // the log time, or 0 in file order
+    uint64_t order;   // file order: ties keep it
     uint64_t log_time_ns;
-    uint64_t order;  // file order: ties in log time keep it
     const RecordedTopic* topic;
     MessageView message;
     std::shared_ptr<const void> owner;
     bool operator>(const Pending& o) const {
-      return log_time_ns != o.log_time_ns ? log_time_ns > o.log_time_ns : order > o.order;
+      return key_ns != o.key_ns ? key_ns > o.key_ns : order > o.order;
     }
   };
   bool pull();  // one more batch into the heap; false at the end

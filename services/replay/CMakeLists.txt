@@ -4,7 +4,7 @@ target_include_directories(replay_core PUBLIC ${CMAKE_SOURCE_DIR})
 argus_warnings(replay_core)
 
 add_library(replay_node STATIC node.cpp)
-target_link_libraries(replay_node PUBLIC replay_core argus_app argus_dds argus_record)
+target_link_libraries(replay_node PUBLIC replay_core argus_app argus_dds argus_record argus_record_reader)
 argus_warnings(replay_node)
 
 add_executable(argus-play main.cpp)

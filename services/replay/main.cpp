@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
   argus::log::set_service_name(binary);
   argus::app::ServiceCli cli(binary, "Republishes a recording (MCAP) byte for byte under its "
                                      "original topic and type names.");
-  std::string input;
-  cli.app().add_option("input", input, "Recording (.mcap); or set 'input' in the config");
+  std::vector<std::string> inputs;
+  cli.app().add_option("inputs", inputs, "Recordings (.mcap), played as one timeline; or set 'input' in the config");
   std::vector<std::string> topics;
   cli.app().add_option("--topics", topics, "Topics to replay (default: all)");
   cli.add_config_option("--rate", "rate", "Recorded seconds per wall second");
@@ -47,7 +47,11 @@ int main(int argc, char** argv) {
     argus::config::ReplayConfig cfg;
     argus::config::LoadedConfig loaded;
     if (cli.load(&cfg, &loaded)) return 0;
-    if (!input.empty()) cfg.set_input(input);
+    if (!inputs.empty()) {
+      cfg.set_input(inputs.front());
+      cfg.clear_more_inputs();
+      for (size_t i = 1; i < inputs.size(); ++i) cfg.add_more_inputs(inputs[i]);
+    }
     for (const auto& t : topics) cfg.add_topics(t);
     for (const auto& l : lockstep) cfg.add_lockstep_services(l);
     loaded.check(!cfg.input().empty(), "input", "name the recording to play");

@@ -12,6 +12,7 @@
 #include "common/core/log.hpp"
 #include "common/core/time.hpp"
 #include "common/dds/qos_profiles.hpp"
+#include "common/record/recording_reader.hpp"
 #include "common/dds/topics.hpp"
 
 namespace argus::replay {
@@ -71,42 +72,51 @@ ReplayNode::ReplayNode(const config::ReplayConfig& cfg, uint32_t domain,
   }
   // A first look at the records outside chunks: argus recordings keep schemas and channels
   // there, so the writers exist (and subscribers can match) before the first message.
-  record::ScanVisitor look;
-  look.skip_chunks = true;
-  look.on_schema = [&](const record::SchemaRecord& s) { schema_names_[s.id] = s.name; };
-  look.on_channel = [&](const record::ChannelRecord& c) { on_channel(c); };
-  (void)record::scan_mcap(cfg_.input(), look);
+  for (const auto& file : inputs()) {
+    std::map<uint16_t, std::string> schema_names;
+    record::ScanVisitor look;
+    look.skip_chunks = true;
+    look.on_schema = [&](const record::SchemaRecord& s) { schema_names[s.id] = s.name; };
+    look.on_channel = [&](const record::ChannelRecord& c) {
+      const auto it = c.metadata.find("dds_type");
+      (void)writer_for(c.topic, it != c.metadata.end() ? it->second : schema_names[c.schema_id], c.message_encoding);
+    };
+    (void)record::scan_mcap(file, look);
+  }
   status_.set_state(msg::SERVICE_READY, "replaying " + cfg_.input());
 }
 
 ReplayNode::~ReplayNode() {
   stop_control_ = true;
   if (control_thread_.joinable()) control_thread_.join();
-  channels_.clear();
   writers_.clear();  // before the participant that owns them
 }
 
-void ReplayNode::on_channel(const record::ChannelRecord& c) {
-  if (channels_.count(c.id) != 0) return;
-  Channel ch;
-  ch.topic = c.topic;
-  if (auto it = c.metadata.find("dds_type"); it != c.metadata.end()) {
-    ch.type = it->second;
-  } else if (auto s = schema_names_.find(c.schema_id); s != schema_names_.end()) {
-    ch.type = s->second;
-  }
-  if (ch.type.empty() || c.message_encoding != "cdr") {
-    ARGUS_WARN("channel '" << c.topic << "' (" << c.message_encoding
-                           << ") has no DDS type or is not CDR: not replayed");
-  } else if (filter_.selected(c.topic)) {
-    auto& w = writers_[c.topic];
-    if (!w) {
-      w = std::make_unique<dds::RawWriter>(raw_participant_, c.topic, ch.type, cfg_.qos_profile());
-      ARGUS_INFO("replaying '" << c.topic << "' (" << ch.type << ")");
+std::vector<std::string> ReplayNode::inputs() const {
+  std::vector<std::string> all{cfg_.input()};
+  all.insert(all.end(), cfg_.more_inputs().begin(), cfg_.more_inputs().end());
+  return all;
+}
+
+dds::RawWriter* ReplayNode::writer_for(const std::string& topic, const std::string& type,
+                                       const std::string& encoding) {
+  if (auto it = writers_.find(topic); it != writers_.end()) {
+    if (it->second && types_[topic] != type) {
+      ARGUS_WARN("'" << topic << "' is " << type << " here but " << types_[topic]
+                     << " in an earlier file: these messages are not replayed");
+      return nullptr;
     }
-    ch.writer = w.get();
+    return it->second.get();
   }
-  channels_.emplace(c.id, std::move(ch));
+  auto& w = writers_[topic];
+  types_[topic] = type;
+  if (type.empty() || encoding != "cdr") {
+    ARGUS_WARN("channel '" << topic << "' (" << encoding << ") has no DDS type or is not CDR: not replayed");
+  } else if (filter_.selected(topic)) {
+    w = std::make_unique<dds::RawWriter>(raw_participant_, topic, type, cfg_.qos_profile());
+    ARGUS_INFO("replaying '" << topic << "' (" << type << ")");
+  }
+  return w.get();
 }
 
 void ReplayNode::publish_clock(int64_t stamp_ns) {
@@ -124,7 +134,7 @@ std::string ReplayNode::start_lockstep() {
     reads.clear();
     std::map<std::string, int> readers;  // lockstep readers per replayed topic
     for (const auto& t : monitor_.topics()) {
-      if (writers_.count(t.name) == 0) continue;
+      if (const auto w = writers_.find(t.name); w == writers_.end() || !w->second) continue;  // not replayed
       for (const auto& svc : lockstep_->gate().services()) {
         for (const auto& p : t.reader_participants) {
           if (dds::LockstepMaster::participant_of(p, svc)) {
@@ -171,16 +181,12 @@ void ReplayNode::play_once(PlaySummary& s) {
   uint64_t control_changes = control_.changes();
   const auto stop = [&] { return done || shutdown_.requested(); };
 
-  record::ScanVisitor v;
-  v.on_schema = [&](const record::SchemaRecord& sc) { schema_names_[sc.id] = sc.name; };
-  v.on_channel = [&](const record::ChannelRecord& c) { on_channel(c); };
-  v.keep_going = [&] { return !stop(); };
-  v.on_message = [&](const record::MessageView& m) {
+  const auto handle = [&](const record::RecordedMessage& m) {
     if (stop()) return;
     if (!origin) origin = m.log_time_ns;
     const uint64_t rel = m.log_time_ns > *origin ? m.log_time_ns - *origin : 0;
-    const auto it = channels_.find(m.channel_id);
-    if (rel < offset_ns || it == channels_.end() || it->second.writer == nullptr) {
+    dds::RawWriter* writer = writer_for(m.topic->topic, m.topic->type, m.topic->message_encoding);
+    if (rel < offset_ns || writer == nullptr) {
       ++s.skipped;
       return;
     }
@@ -219,17 +225,42 @@ void ReplayNode::play_once(PlaySummary& s) {
       publish_clock(static_cast<int64_t>(m.log_time_ns));
     }
     sample.bytes.assign(m.data.begin(), m.data.end());
-    if (it->second.writer->write(sample)) {
+    if (writer->write(sample)) {
       ++s.published;
-      ++s.per_topic[it->second.topic];
+      ++s.per_topic[m.topic->topic];
       status_.add_out();
-      if (lockstep_) lockstep_->gate().on_release(it->second.topic);
+      if (lockstep_) lockstep_->gate().on_release(m.topic->topic);
     } else {
       ++s.failed;
     }
   };
-  const record::ScanReport r = record::scan_mcap(cfg_.input(), v);
-  if (s.loops == 0) s.problems = r.problems;
+  // Every input through the typed reader, each in its file order (a recording whose log times
+  // step back is played as written, paced across the step), the inputs merged by log time
+  // (ties: the earlier file first).
+  std::vector<std::unique_ptr<record::RecordingReader>> readers;
+  record::ReadOptions ro;
+  ro.models = false;
+  ro.log_time_order = false;
+  for (const auto& file : inputs()) readers.push_back(std::make_unique<record::RecordingReader>(file, ro));
+  std::vector<record::RecordedMessage> head(readers.size());
+  std::vector<bool> live(readers.size());
+  for (size_t i = 0; i < readers.size(); ++i) live[i] = readers[i]->next(head[i]);
+  while (!stop()) {
+    size_t best = readers.size();
+    for (size_t i = 0; i < readers.size(); ++i) {
+      if (live[i] && (best == readers.size() || head[i].log_time_ns < head[best].log_time_ns)) best = i;
+    }
+    if (best == readers.size()) break;
+    handle(head[best]);
+    live[best] = readers[best]->next(head[best]);
+  }
+  if (s.loops == 0) {
+    for (size_t i = 0; i < readers.size(); ++i) {
+      for (const auto& p : readers[i]->report().problems) {
+        s.problems.push_back(readers.size() > 1 ? inputs()[i] + ": " + p : p);
+      }
+    }
+  }
   // Lockstep: the last messages count too.
   if (lockstep_ && s.failure.empty() && !shutdown_.requested()) {
     s.failure = lockstep_->wait_caught_up([&] { return shutdown_.requested(); });
@@ -292,7 +323,9 @@ PlaySummary ReplayNode::run() {
   }
   s.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
   // Reliable readers get the last messages before the writers go.
-  for (auto& [topic, w] : writers_) w->wait_for_acknowledgments(std::chrono::milliseconds(2000));
+  for (auto& [topic, w] : writers_) {
+    if (w) w->wait_for_acknowledgments(std::chrono::milliseconds(2000));
+  }
   status_.set_state(msg::SERVICE_STOPPING, "replay finished");
   return s;
 }

@@ -1,7 +1,8 @@
 #pragma once
-// argus-play's DDS node: reads a recording front to back (streaming, one chunk at a time) and
-// republishes each selected message's bytes verbatim through a raw writer of its topic and
-// type, paced by the recorded log times, with a simulation clock on system/clock.
+// argus-play's DDS node: reads one or several recordings front to back (streaming, a chunk or
+// two of each at a time, merged in log-time order) and republishes each selected message's
+// bytes verbatim through a raw writer of its topic and type, paced by the recorded log times,
+// with a simulation clock on system/clock.
 
 #include <atomic>
 #include <map>
@@ -46,11 +47,10 @@ class ReplayNode {
   PlaySummary run();
 
  private:
-  struct Channel {
-    std::string topic, type;
-    dds::RawWriter* writer = nullptr;  // null: not selected
-  };
-  void on_channel(const record::ChannelRecord& c);
+  /// The writer of a recorded topic, made on first sight; null when the topic is not selected,
+  /// has no DDS type or is not CDR (warned once).
+  dds::RawWriter* writer_for(const std::string& topic, const std::string& type, const std::string& encoding);
+  [[nodiscard]] std::vector<std::string> inputs() const;
   void play_once(PlaySummary& s);
   /// Lockstep: waits for every required service to be READY and its readers to be matched,
   /// and learns which replayed topics each one reads. Returns an error text, empty if ready.
@@ -70,9 +70,8 @@ class ReplayNode {
   std::unique_ptr<dds::LockstepMaster> lockstep_;  // null: not in lockstep
   msg::Clock clock_msg_;
   dds::Participant raw_participant_;     // raw writers of the recorded types
-  std::map<uint16_t, std::string> schema_names_;
-  std::map<uint16_t, Channel> channels_;
-  std::map<std::string, std::unique_ptr<dds::RawWriter>> writers_;  // by topic
+  std::map<std::string, std::unique_ptr<dds::RawWriter>> writers_;  // by topic (null: not replayed)
+  std::map<std::string, std::string> types_;                         // by topic: the first file's
   std::atomic<bool> stop_control_{false};
   std::thread control_thread_;
 };

@@ -17,7 +17,7 @@ add_dependencies(launch_integration_test argus argus-camera argus-image-probe)
 
 argus_add_gtest(NAME record_integration_test
   SOURCES record_test.cpp replay_test.cpp lockstep_test.cpp bag_export_test.cpp
-  LIBS argus_test_support argus_record argus_dds argus_msgs ${OpenCV_LIBS} LABELS integration)
+  LIBS argus_test_support argus_record argus_record_reader argus_dds argus_msgs ${OpenCV_LIBS} LABELS integration)
 target_include_directories(record_integration_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(record_integration_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(record_integration_test argus argus-camera argus-image-probe argus-record argus-play

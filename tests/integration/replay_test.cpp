@@ -10,6 +10,7 @@
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/raw_type.hpp"
 #include "common/dds/topics.hpp"
+#include "common/record/bag_edit.hpp"
 #include "common/record/mcap_reader.hpp"
 #include "common/record/mcap_writer.hpp"
 #include "tests/support/recording.hpp"
@@ -49,6 +50,48 @@ TEST(Replay, SubscriberReceivesTheRecordedBytesInOrder) {
     EXPECT_NE(play.out().find("published " + std::to_string(kFrames) + " messages of 1 topics"),
               std::string::npos)
         << play.out();
+  }
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].bytes, expected[i]) << "message " << i;
+}
+
+TEST(Replay, SeveralRecordingsPlayAsOneTimeline) {
+  constexpr int kFrames = 20;
+  const std::string topic = unique_name("replay_two") + "/image";
+  const std::string dir = temp_dir();
+  record_camera(dir + "/cam.mcap", topic, kFrames);
+  const auto expected = recorded_payloads(dir + "/cam.mcap", topic);
+  ASSERT_EQ(expected.size(), static_cast<size_t>(kFrames));
+  // The first and the second half of the frames in two files, given in the other order.
+  record::FilterOptions first, second;
+  first.topics = second.topics = TopicFilter({topic}, "", "");
+  record::FilterOptions probe;
+  const auto span = record::filter_recording(dir + "/cam.mcap", dir + "/all.mcap", probe);
+  const double half_s = static_cast<double>(span.input_last_log_ns - span.input_first_log_ns) * 0.5e-9;
+  first.end_s = half_s;
+  second.start_s = half_s;
+  const auto a = record::filter_recording(dir + "/cam.mcap", dir + "/a.mcap", first);
+  const auto b = record::filter_recording(dir + "/cam.mcap", dir + "/b.mcap", second);
+  ASSERT_EQ(a.total() + b.total(), static_cast<uint64_t>(kFrames));
+  ASSERT_GT(a.total(), 3u);
+  ASSERT_GT(b.total(), 3u);
+
+  DomainLease d;
+  dds::ParticipantOptions po;
+  po.domain_id = d.id();
+  po.name = "test";
+  std::vector<dds::RawSample> got;
+  {
+    dds::Participant participant(po);
+    dds::RawReader reader(participant, topic, type_names::kImage, qos::kLosslessHistory, dds::ReaderOptions{64});
+    Process play(binary_path("argus-play"), {dir + "/b.mcap", dir + "/a.mcap", "--domain", d.str(), "--delay", "1",
+                                             "--fast"});
+    dds::RawSample s;
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (got.size() < expected.size() && std::chrono::steady_clock::now() < deadline) {
+      if (reader.take(s, nullptr, 100ms)) got.push_back(s);
+    }
+    ASSERT_EQ(play.wait(30s), 0) << play.err();
   }
   ASSERT_EQ(got.size(), expected.size());
   for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].bytes, expected[i]) << "message " << i;
