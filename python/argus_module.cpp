@@ -111,7 +111,15 @@ py::object image_of(const py::object& message) {
   const auto h = d["height_px"].cast<py::ssize_t>();
   const auto step = d["step_bytes"].cast<py::ssize_t>();
   const auto encoding = d["encoding"].cast<std::string>();
+  // The pixels must be one contiguous run of bytes (a message's own, or a user's array as
+  // numpy gives it): never a strided view that the image's strides would read past.
+  if (!py::isinstance<py::array_t<uint8_t>>(d["data"])) {
+    raise(g_decode_error, "the image's data is not an array of bytes");
+  }
   const py::array data = d["data"].cast<py::array>();
+  if ((data.flags() & py::array::c_style) == 0 || data.ndim() != 1) {
+    raise(g_decode_error, "the image's data is not one contiguous run of bytes");
+  }
   struct Layout {
     const char* dtype;
     py::ssize_t channels, size;
@@ -128,9 +136,11 @@ py::object image_of(const py::object& message) {
                           "rgba8, bgra8, mono16, 32FC1): use .message['data']");
   }
   const Layout& l = it->second;
-  if (w < 0 || h < 0 || step < w * l.channels * l.size || step * h > data.size()) {
+  // Compared by division: the product of two recorded 32-bit values must not overflow.
+  const py::ssize_t have = data.nbytes();
+  if (w < 0 || h < 0 || step < w * l.channels * l.size || (h > 0 && step > have / h)) {
     raise(g_decode_error, "image of " + std::to_string(w) + "x" + std::to_string(h) + " " + encoding + ", step " +
-                              std::to_string(step) + " does not fit its " + std::to_string(data.size()) +
+                              std::to_string(step) + " does not fit its " + std::to_string(have) +
                               " data bytes");
   }
   std::vector<py::ssize_t> shape = {h, w}, strides = {step, l.channels * l.size};
@@ -179,12 +189,16 @@ class MessageIterator {
       : path_(path), reader_(path, std::move(options)), raw_(raw), on_damage_(on_damage) {}
 
   Message next() {
+    // The reader is released from the GIL while it reads: a second thread must not enter.
+    if (busy_) throw std::runtime_error("this iterator is already being read in another thread");
+    busy_ = true;
     record::RecordedMessage m;
     bool got = false;
     {
       py::gil_scoped_release release;  // reading and decompressing need no Python
       got = reader_.next(m);
     }
+    busy_ = false;
     if (!got) {
       finish();
       throw py::stop_iteration();
@@ -200,6 +214,7 @@ class MessageIterator {
     return out;
   }
   [[nodiscard]] const record::ScanReport& report() const { return reader_.report(); }
+  [[nodiscard]] bool busy() const { return busy_; }
 
  private:
   std::shared_ptr<const record::RecordedTopic> topic_of(const record::RecordedTopic& t) {
@@ -224,6 +239,7 @@ class MessageIterator {
   bool raw_;
   OnDamage on_damage_;
   bool finished_ = false;
+  bool busy_ = false;  // guarded by the GIL
   std::map<const record::RecordedTopic*, std::shared_ptr<const record::RecordedTopic>> topics_;
 };
 
@@ -256,6 +272,11 @@ class Recording {
         types_[c.topic] = it != c.metadata.end() ? it->second : schema_names[c.schema_id];
       };
       (void)record::scan_mcap(path, v);
+      if (types_.empty()) {
+        // Another writer's file may keep its channels inside the chunks: read them all.
+        v.skip_chunks = false;
+        (void)record::scan_mcap(path, v);
+      }
     } catch (const Error& e) {
       raise(g_recording_error, e.what());
     }
@@ -289,18 +310,23 @@ class Recording {
 
   const record::BagInfo& info() {
     if (!info_) {
-      try {
-        py::gil_scoped_release release;
-        info_ = record::bag_info(path_);
-      } catch (const Error& e) {
-        raise(g_recording_error, e.what());
+      std::optional<record::BagInfo> got;
+      std::string error;
+      {
+        py::gil_scoped_release release;  // the reading needs no Python; info_ is set with the GIL
+        try {
+          got = record::bag_info(path_);
+        } catch (const Error& e) {
+          error = e.what();
+        }
       }
+      if (!got) raise(g_recording_error, error);
+      if (!info_) info_ = std::move(got);
     }
     return *info_;
   }
   py::dict topics() {
     const auto& i = info();
-    const auto recorder = i.scan.metadata.find("argus.recorder");
     py::dict out;
     for (const auto& t : i.topics) {
       py::dict d;
@@ -311,13 +337,7 @@ class Recording {
       d["last_log_time_ns"] = t.last_log_ns;
       d["rate_hz"] = t.rate_hz();
       d["lost"] = t.lost >= 0 ? py::object(py::int_(t.lost)) : py::object(py::none());
-      py::object stored = py::none();
-      if (recorder != i.scan.metadata.end()) {
-        if (auto s = recorder->second.find("stored." + t.topic); s != recorder->second.end()) {
-          stored = py::int_(std::stoll(s->second));
-        }
-      }
-      d["stored"] = stored;
+      d["stored"] = t.stored >= 0 ? py::object(py::int_(t.stored)) : py::object(py::none());
       out[py::str(t.topic)] = d;
     }
     return out;
@@ -363,6 +383,12 @@ class Subscriber {
   /// The next sample (dict, or bytes when raw), or None after `timeout` seconds.
   py::object take(double timeout_s) {
     if (timeout_s < 0) throw py::value_error("timeout must be >= 0 seconds");
+    if (busy_) throw std::runtime_error("this subscriber is already taking in another thread");
+    busy_ = true;
+    struct Done {
+      bool& b;
+      ~Done() { b = false; }
+    } done{busy_};
     auto bytes = std::make_shared<std::vector<uint8_t>>();
     dds::SampleMeta meta;
     bool got = false;
@@ -393,6 +419,7 @@ class Subscriber {
   idl::TypePtr type_;
   std::unique_ptr<introspect::TopicTap> tap_;
   uint64_t taken_ = 0;
+  bool busy_ = false;  // guarded by the GIL
 };
 
 }  // namespace
@@ -444,7 +471,11 @@ PYBIND11_MODULE(_argus, m) {
   py::class_<MessageIterator>(m, "MessageIterator", "Messages in log-time order.")
       .def("__iter__", [](MessageIterator& it) -> MessageIterator& { return it; })
       .def("__next__", &MessageIterator::next)
-      .def_property_readonly("report", [](const MessageIterator& it) { return report_dict(it.report()); },
+      .def_property_readonly("report",
+                             [](const MessageIterator& it) {
+                               if (it.busy()) throw std::runtime_error("the iterator is being read in another thread");
+                               return report_dict(it.report());
+                             },
                              "What was read and skipped so far: complete, messages, chunks, bad_chunks, problems.");
 
   py::class_<Recording>(m, "Recording",

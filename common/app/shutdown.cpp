@@ -68,14 +68,14 @@ SignalEvent::SignalEvent(int signal_number) : signal_(signal_number) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, signal_);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // The thread is born with every asynchronous signal blocked (it takes only its own, with
+  // sigwait): a SIGTERM arriving before a ShutdownSignal blocks it elsewhere must not reach
+  // this thread, whose default action would end the process.
+  sigset_t all, before;
+  sigfillset(&all);
+  for (const int sync : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGABRT}) sigdelset(&all, sync);
+  pthread_sigmask(SIG_BLOCK, &all, &before);
   thread_ = std::thread([this, set] {
-    // This thread takes only its own signal: every other asynchronous one (SIGTERM before a
-    // ShutdownSignal blocked it, ...) goes to a thread that handles it.
-    sigset_t all;
-    sigfillset(&all);
-    for (const int sync : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGABRT}) sigdelset(&all, sync);
-    pthread_sigmask(SIG_BLOCK, &all, nullptr);
     for (;;) {
       int sig = 0;
       if (sigwait(&set, &sig) != 0) continue;
@@ -83,6 +83,9 @@ SignalEvent::SignalEvent(int signal_number) : signal_(signal_number) {
       count_.fetch_add(1);
     }
   });
+  // The calling thread keeps its mask, plus this signal (for the threads it starts later).
+  sigaddset(&before, signal_);
+  pthread_sigmask(SIG_SETMASK, &before, nullptr);
 }
 
 SignalEvent::~SignalEvent() {

@@ -74,8 +74,16 @@ template <typename T>
 T integer(const json& v, const std::string& path, const Type& t) {
   if (v.is_boolean() || !v.is_number()) fail(path, "expected a number for " + kind_name(t) + ", got " + v.dump());
   if (v.is_number_float()) {
+    // Checked as a double before any conversion (an out-of-range double -> integer cast is UB).
     const double d = v.get<double>();
-    if (std::floor(d) != d) fail(path, "expected a whole number for " + kind_name(t) + ", got " + v.dump());
+    if (!std::isfinite(d) || std::floor(d) != d) {
+      fail(path, "expected a whole number for " + kind_name(t) + ", got " + v.dump());
+    }
+    if (d < static_cast<double>(std::numeric_limits<T>::min()) ||
+        d >= std::ldexp(1.0, std::numeric_limits<T>::digits) ) {
+      fail(path, v.dump() + " does not fit " + kind_name(t));
+    }
+    return static_cast<T>(d);
   }
   const bool fits = v.is_number_unsigned()
                         ? v.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max())

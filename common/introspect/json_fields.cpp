@@ -25,7 +25,8 @@ std::vector<std::string> split_path(const std::string& path) {
 }
 
 bool is_index(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+  return !s.empty() && s.size() < 10 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
 }
 
 bool is_bytes_summary(const json& v) {
@@ -52,7 +53,9 @@ void check_field_path(const idl::Type& type, const std::string& path) {
   std::string done;
   for (const auto& part : split_path(path)) {
     if (!dims.empty() || t->kind == idl::Kind::kSequence) {
-      if (!is_index(part)) throw usage_error("--field " + path + ": " + done + " is an array: '" + part + "' is not an index");
+      if (!is_index(part)) {
+        throw usage_error("--field " + path + ": " + done + " is an array: '" + part + "' is not an index (0 to 999999999)");
+      }
       if (!dims.empty()) {
         if (std::stoul(part) >= dims.front()) {
           throw usage_error("--field " + path + ": " + done + " has " + std::to_string(dims.front()) + " elements");
@@ -83,6 +86,7 @@ json select_field(const json& sample, const std::string& path) {
   const json* v = &sample;
   for (const auto& part : split_path(path)) {
     if (v->is_array()) {
+      if (!is_index(part)) return nullptr;
       const size_t i = std::stoul(part);
       if (i >= v->size()) return nullptr;
       v = &(*v)[i];

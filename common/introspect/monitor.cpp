@@ -79,6 +79,7 @@ struct TopicState {
   double interval_latency_s = 0;
   uint64_t interval_latency_n = 0;
   std::map<std::array<uint8_t, 16>, uint64_t> last_sequence;  // per writer
+  std::chrono::steady_clock::time_point interval_start;         // since the reader exists at least
 };
 
 std::string clock_now() {
@@ -128,7 +129,6 @@ int run_monitor(const MonitorOptions& o, app::ShutdownSignal& shutdown, std::ost
   dds::SampleMeta meta;
   msg::ServiceStatus st;
   const auto start = std::chrono::steady_clock::now();
-  auto interval_start = start;
   auto next_print = start + (o.once ? ms(o.settle_s) : ms(std::min(o.refresh_s, 0.5)));
   while (!shutdown.requested() && !keys.quit()) {
     // New topics get a best-effort reader of their own (never slowing a writer down).
@@ -138,6 +138,7 @@ int run_monitor(const MonitorOptions& o, app::ShutdownSignal& shutdown, std::ost
       ts.type = t.type_name;
       ts.reader = std::make_unique<dds::RawReader>(obs.participant, t.name, t.type_name, qos::kMonitor,
                                                    dds::ReaderOptions{1024});
+      ts.interval_start = std::chrono::steady_clock::now();
     }
     for (auto& [name, ts] : topics) {
       while (ts.reader->take(sample, &meta, 0ms)) {
@@ -162,13 +163,14 @@ int run_monitor(const MonitorOptions& o, app::ShutdownSignal& shutdown, std::ost
     }
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_print) {
-      const double span = std::chrono::duration<double>(now - interval_start).count();
       MonitorSnapshot snap;
       snap.domain = o.domain;
       snap.clock = clock_now();
       std::map<std::string, dds::TopicInfo> discovered;
       for (const auto& t : obs.monitor.topics()) discovered[t.name] = t;
       for (auto& [name, ts] : topics) {
+        const double span = std::chrono::duration<double>(now - ts.interval_start).count();
+        ts.interval_start = now;
         TopicRow r;
         r.topic = name;
         r.type = ts.type;
@@ -178,7 +180,8 @@ int run_monitor(const MonitorOptions& o, app::ShutdownSignal& shutdown, std::ost
         r.mb_per_s = span > 0 ? static_cast<double>(ts.interval_bytes) / span / 1e6 : 0;
         r.latency_ms = ts.interval_latency_n > 0 ? ts.interval_latency_s / static_cast<double>(ts.interval_latency_n) * 1e3 : -1;
         r.messages = ts.messages;
-        r.missed = ts.missed + ts.reader->lost();
+        // Gaps in the writers' sequence numbers: what DDS lost and what the queue dropped alike.
+        r.missed = ts.missed;
         snap.topics.push_back(r);
         ts.interval_messages = ts.interval_bytes = ts.interval_latency_n = 0;
         ts.interval_latency_s = 0;
@@ -197,7 +200,6 @@ int run_monitor(const MonitorOptions& o, app::ShutdownSignal& shutdown, std::ost
         row.age_s = std::chrono::duration<double>(now - v.second).count();
         snap.services.push_back(row);
       }
-      interval_start = now;
       next_print = now + ms(o.refresh_s);
       if (o.once && o.json) {
         nlohmann::ordered_json j{{"domain", o.domain}, {"topics", nlohmann::ordered_json::array()},

@@ -92,7 +92,7 @@ bool TopicTap::take(std::vector<uint8_t>& bytes, std::chrono::milliseconds timeo
   return true;
 }
 
-uint64_t TopicTap::lost() const { return impl_->reader->lost(); }
+uint64_t TopicTap::lost() const { return impl_->reader->dropped() + impl_->reader->lost(); }
 
 int echo_topic(const EchoOptions& o, app::ShutdownSignal& shutdown, std::ostream& out) {
   idl::TypeRegistry registry;

@@ -35,7 +35,7 @@ class TopicTap {
   /// The next sample's CDR bytes (encapsulation header included); false when none came
   /// within `timeout`.
   bool take(std::vector<uint8_t>& bytes, std::chrono::milliseconds timeout, dds::SampleMeta* meta = nullptr);
-  /// Samples dropped because the caller took them more slowly than they came.
+  /// Samples missed: dropped from the queue (taken more slowly than they came) or lost by DDS.
   [[nodiscard]] uint64_t lost() const;
 
  private:

@@ -1,5 +1,8 @@
 #include "common/record/bag_edit.hpp"
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -30,10 +33,16 @@ class ChannelCopier {
  public:
   explicit ChannelCopier(McapWriter& w) : w_(w) {}
   uint16_t channel(const RecordedTopic& t, const std::string& file) {
+    const std::string schema_bytes = t.schema ? std::string(t.schema->data.begin(), t.schema->data.end()) : "";
     if (auto it = channels_.find(t.topic); it != channels_.end()) {
       if (it->second.type != t.type) {
         throw usage_error("'" + t.topic + "' is " + it->second.type + " in " + it->second.file + " but " + t.type +
                           " in " + file + ": one topic cannot have two types (leave one out with --exclude)");
+      }
+      if (it->second.schema != schema_bytes) {
+        throw usage_error("'" + t.topic + "' (" + t.type + ") has another IDL in " + file + " than in " +
+                          it->second.file + ": its messages would decode wrongly under one schema "
+                          "(leave the topic out with --exclude)");
       }
       return it->second.id;
     }
@@ -48,14 +57,14 @@ class ChannelCopier {
       schema = s->second;
     }
     const uint16_t id = w_.add_channel(schema, t.topic, t.message_encoding, t.channel_metadata);
-    channels_[t.topic] = Channel{id, t.type, file};
+    channels_[t.topic] = Channel{id, t.type, file, schema_bytes};
     return id;
   }
 
  private:
   struct Channel {
     uint16_t id;
-    std::string type, file;
+    std::string type, file, schema;
   };
   McapWriter& w_;
   std::map<std::string, Channel> channels_;
@@ -71,6 +80,43 @@ WriterOptions writer_options(Compression c) {
 
 void add_problems(EditReport& r, const std::string& file, const ScanReport& scan) {
   for (const auto& p : scan.problems) r.problems.push_back(file + ": " + p);
+}
+
+// The recorder's counts of the new file: stored.<topic> is what it holds; lost.<topic> what
+// the recordings it came from lost (summed), for the topics it holds. The rest of that record
+// (clock steps ...) is the first input's.
+std::map<std::string, std::string> recorder_counts(const EditReport& r,
+                                                   const std::vector<const std::map<std::string, std::string>*>& inputs) {
+  std::map<std::string, std::string> out;
+  if (!inputs.empty() && inputs.front() != nullptr) {
+    for (const auto& [k, v] : *inputs.front()) {
+      if (k.rfind("stored.", 0) != 0 && k.rfind("lost.", 0) != 0) out[k] = v;
+    }
+  }
+  for (const auto& [topic, n] : r.messages) {
+    out["stored." + topic] = std::to_string(n);
+    uint64_t lost = 0;
+    bool known = false;
+    for (const auto* m : inputs) {
+      if (m == nullptr) continue;
+      const auto it = m->find("lost." + topic);
+      if (it == m->end()) continue;
+      uint64_t v = 0;
+      const char* end = it->second.data() + it->second.size();
+      const auto [p, ec] = std::from_chars(it->second.data(), end, v);
+      if (ec == std::errc() && p == end) {
+        lost += v;
+        known = true;
+      }
+    }
+    if (known) out["lost." + topic] = std::to_string(lost);
+  }
+  return out;
+}
+
+const std::map<std::string, std::string>* recorder_record(const ScanReport& scan) {
+  const auto it = scan.metadata.find("argus.recorder");
+  return it == scan.metadata.end() ? nullptr : &it->second;
 }
 
 std::string topics_of(const std::string& file) {
@@ -102,7 +148,7 @@ EditReport filter_recording(const std::string& in, const std::string& out, const
     if (first) throw usage_error("'" + in + "' holds no readable message");
   }
   const double length_s = static_cast<double>(r.input_last_log_ns - r.input_first_log_ns) * 1e-9;
-  const auto at = [&](double s) { return r.input_first_log_ns + static_cast<uint64_t>(s * 1e9); };
+  const auto at = [&](double s) { return r.input_first_log_ns + static_cast<uint64_t>(std::llround(s * 1e9)); };
   ReadOptions ro;
   ro.topics = o.topics;
   if (o.start_s) {
@@ -128,7 +174,10 @@ EditReport filter_recording(const std::string& in, const std::string& out, const
     w.write(channels.channel(*m.topic, in), m.sequence, m.log_time_ns, m.publish_time_ns, m.data);
     ++r.messages[m.topic->topic];
   }
-  for (const auto& [name, values] : reader.report().metadata) w.add_metadata(name, values);
+  for (const auto& [name, values] : reader.report().metadata) {
+    if (name != "argus.recorder") w.add_metadata(name, values);
+  }
+  if (const auto* rec = recorder_record(reader.report())) w.add_metadata("argus.recorder", recorder_counts(r, {rec}));
   w.close();
   add_problems(r, in, reader.report());
   if (r.total() == 0) {
@@ -170,9 +219,16 @@ EditReport merge_recordings(const std::vector<std::string>& inputs, const std::s
     live[best] = readers[best]->next(head[best]);
   }
   std::map<std::string, std::map<std::string, std::string>> written;
+  std::vector<const std::map<std::string, std::string>*> recorders;
+  for (const auto& reader : readers) recorders.push_back(recorder_record(reader->report()));
+  if (std::any_of(recorders.begin(), recorders.end(), [](const auto* p) { return p != nullptr; })) {
+    written["argus.recorder"] = recorder_counts(r, recorders);
+    w.add_metadata("argus.recorder", written["argus.recorder"]);
+  }
   for (size_t i = 0; i < readers.size(); ++i) {
     add_problems(r, inputs[i], readers[i]->report());
     for (const auto& [name, values] : readers[i]->report().metadata) {
+      if (name == "argus.recorder") continue;  // written above, for the merged file
       auto it = written.find(name);
       if (it != written.end() && it->second == values) continue;
       const std::string key = it == written.end() ? name : name + "@" + fs::path(inputs[i]).filename().string();

@@ -35,9 +35,11 @@ struct FilterOptions {
 EditReport filter_recording(const std::string& in, const std::string& out, const FilterOptions& o);
 
 /// Writes every message of `inputs` to `out` in log-time order, one channel per topic. Throws
-/// argus::Error (usage) when a topic has different types in two inputs, or an input is
+/// argus::Error (usage) when a topic has different types or IDL in two inputs, or an input is
 /// unreadable. Metadata records keep their names; a name in several inputs with different
-/// values is kept once per input as "name@<file name>".
+/// values is kept once per input as "name@<file name>". The recorder's record
+/// (argus.recorder) is written for the new file in both: stored.<topic> what it holds,
+/// lost.<topic> what its inputs lost.
 EditReport merge_recordings(const std::vector<std::string>& inputs, const std::string& out,
                             Compression compression = Compression::kZstd);
 

@@ -48,13 +48,17 @@ BagInfo bag_info(const std::string& path) {
   const auto meta = info.scan.metadata.find("argus.recorder");
   for (auto& [id, t] : by_channel) {
     if (meta != info.scan.metadata.end()) {
-      if (auto l = meta->second.find("lost." + t.topic); l != meta->second.end()) {
-        // Damaged or foreign metadata is not a number: then the count stays unknown (-1).
-        int64_t lost = -1;
+      // Damaged or foreign metadata is not a number: then the count stays unknown (-1).
+      const auto count = [&](const std::string& key) -> int64_t {
+        const auto l = meta->second.find(key + t.topic);
+        if (l == meta->second.end()) return -1;
+        int64_t n = -1;
         const char* end = l->second.data() + l->second.size();
-        const auto [p, ec] = std::from_chars(l->second.data(), end, lost);
-        if (ec == std::errc() && p == end && lost >= 0) t.lost = lost;
-      }
+        const auto [p, ec] = std::from_chars(l->second.data(), end, n);
+        return ec == std::errc() && p == end && n >= 0 ? n : -1;
+      };
+      t.lost = count("lost.");
+      t.stored = count("stored.");
     }
     if (t.messages > 0) {
       if (info.first_log_ns == 0 || t.first_log_ns < info.first_log_ns) info.first_log_ns = t.first_log_ns;

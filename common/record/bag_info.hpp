@@ -17,7 +17,8 @@ struct TopicInfo {
   std::string topic, type, message_encoding, schema_encoding;
   uint64_t messages = 0, bytes = 0;
   uint64_t first_log_ns = 0, last_log_ns = 0;
-  int64_t lost = -1;  ///< from the recorder's metadata; -1 = not recorded
+  int64_t lost = -1;    ///< from the recorder's metadata; -1 = not recorded
+  int64_t stored = -1;  ///< the recorder's own count of what it wrote; -1 = not recorded
   [[nodiscard]] double rate_hz() const;
 };
 

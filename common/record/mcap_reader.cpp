@@ -242,7 +242,6 @@ struct McapScanner::Impl {
           ci.compression = rec.str();
           const auto body = rec.take(rec.u64());
           ci.compressed_size = body.size();
-          if (ci.end_time_ns < options.start_ns || ci.start_time_ns >= options.end_ns) break;
           if (ci.uncompressed_size > (uint64_t{1} << 34)) throw runtime_error("implausible chunk size");
           auto raw = std::make_shared<std::vector<uint8_t>>(decompress(ci.compression, body, ci.uncompressed_size));
           if (crc != 0 && crc32(*raw) != crc) throw runtime_error("chunk CRC mismatch");

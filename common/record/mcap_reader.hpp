@@ -81,12 +81,10 @@ struct RecordBatch {
 };
 
 struct ScannerOptions {
-  /// Skip the contents of chunks (no decompression): see ScanVisitor::skip_chunks.
+  /// Skip the contents of chunks (no decompression): see ScanVisitor::skip_chunks. (No skipping
+  /// by time: a chunk outside a range may still hold the schema and channel records that later
+  /// messages need, as other writers put them there.)
   bool skip_chunks = false;
-  /// Chunks whose declared log times lie wholly outside [start, end) are skipped without
-  /// being decompressed (their messages would all be outside the range). Not a filter of
-  /// single messages: the caller filters those.
-  uint64_t start_ns = 0, end_ns = UINT64_MAX;
 };
 
 /// Pull-based reading of the data section, one batch at a time, in file order, with the

@@ -6,7 +6,7 @@ namespace argus::record {
 
 RecordingReader::RecordingReader(const std::string& path, ReadOptions options)
     : options_(std::move(options)),
-      scanner_(path, ScannerOptions{false, options_.start_ns, options_.end_ns}) {}
+      scanner_(path, ScannerOptions{false}) {}
 
 void RecordingReader::add_channel(const ChannelRecord& c) {
   if (topics_.count(c.id) != 0) return;  // the summary repeats channels; the first one counts

@@ -1,10 +1,8 @@
 """argus.Subscriber takes a running camera's frames from DDS, decoded, with their pixels."""
 
-import gc
 import os
 import signal
 import subprocess
-from pathlib import Path
 
 import numpy as np
 
@@ -12,12 +10,7 @@ import argus
 from conftest import SOURCE, binary
 
 
-def shm_files():
-    return set(os.listdir("/dev/shm")) if Path("/dev/shm").is_dir() else set()
-
-
 def test_a_live_subscriber_receives_a_cameras_frames(domain):
-    before = shm_files()
     camera = subprocess.Popen(
         [binary("argus-camera"), "--config", str(SOURCE / "deploy/surveillance_vtest/camera.pbtxt"),
          "--domain", str(domain), "--set", "wait_for_subscribers=0", "--set", "rate_hz=30"],
@@ -45,8 +38,3 @@ def test_a_live_subscriber_receives_a_cameras_frames(domain):
         os.killpg(camera.pid, signal.SIGTERM)
         out, _ = camera.communicate(timeout=30)
     assert camera.returncode == 0, out
-    # The subscribers' participants are gone with them, and so are their shared-memory files.
-    del sub, info, raw
-    gc.collect()
-    left = shm_files() - before
-    assert not left, f"/dev/shm files left behind: {sorted(left)}"

@@ -173,7 +173,7 @@ def test_a_truncated_recording_gives_its_intact_prefix(scenario_recording, workd
     got_set = set(got)
     assert len(got_set) == len(got) and got_set <= set(good)
     assert [g for g in good if g in got_set] == got
-    cut = got[-1][1] - 100_000_000
+    cut = got[-1][1] - 500_000_000  # past the overlap: what one drain of the queues can reorder
     assert all(g in got_set for g in good if g[1] < cut)
     assert not rec.complete
     with warnings.catch_warnings(record=True) as w:

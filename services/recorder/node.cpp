@@ -184,6 +184,8 @@ size_t RecorderNode::drain() {
       std::optional<int64_t> stamp;
       if (sub.idl) stamp = leading_stamp_ns(*sub.idl, sample.bytes);
       const auto publish_time = static_cast<uint64_t>(stamp.value_or(meta.source_timestamp_ns));
+      ++sub.summary.stored;
+      sub.summary.bytes += sample.bytes.size();
       if (buffer_) {
         buffer_->add({topic, sub.sequence++, log_time, publish_time, std::move(sample.bytes)});
         sample.bytes = {};
@@ -191,8 +193,6 @@ size_t RecorderNode::drain() {
         const int ch = channel_for(topic, sub);
         writer_->write(static_cast<uint16_t>(ch), sub.sequence++, log_time, publish_time, sample.bytes);
       }
-      ++sub.summary.stored;
-      sub.summary.bytes += sample.bytes.size();
       status_.add_in();
       ++n;
     }

@@ -48,10 +48,10 @@ class BagEditTest : public ::testing::Test {
 
   // Topics a and b every 100 ms from t0 for 10 s (a: ids 0, 2, ...; b: 1, 3, ...).
   std::string write(const std::string& name, uint64_t t0, const std::string& type_b = "m::A",
-                    const std::string& meta_value = "1") {
+                    const std::string& meta_value = "1",
+                    const std::string& idl = "module m { struct A { long x; }; struct B { long y; }; };") {
     const std::string file = path(name);
     McapWriter w(file, WriterOptions{});
-    const std::string idl = "module m { struct A { long x; }; struct B { long y; }; };";
     const uint16_t s = w.add_schema("m::A", "omgidl", {reinterpret_cast<const uint8_t*>(idl.data()), idl.size()});
     const uint16_t a = w.add_channel(s, "a", "cdr", {{"dds_type", "m::A"}});
     const uint16_t b = w.add_channel(s, "b", "cdr", {{"dds_type", type_b}});
@@ -85,7 +85,10 @@ TEST_F(BagEditTest, FilterKeepsTheChosenTopicsAndRangeByteForByteWithSchemasAndM
   EXPECT_EQ(info.topics[0].type, "m::A");
   EXPECT_EQ(info.topics[0].schema_encoding, "omgidl");
   EXPECT_TRUE(info.scan.complete);
-  EXPECT_EQ(info.scan.metadata.at("argus.recorder").at("stored.a"), "1");
+  // The recorder's counts are the new file's: topic b only, 15 stored.
+  EXPECT_EQ(info.scan.metadata.at("argus.recorder").at("stored.b"), "15");
+  EXPECT_EQ(info.scan.metadata.at("argus.recorder").count("stored.a"), 0u);
+  EXPECT_EQ(info.topics[0].stored, 15);
   RecordingReader check(path("out.mcap"));
   RecordedMessage m;
   ASSERT_TRUE(check.next(m));
@@ -127,12 +130,12 @@ TEST_F(BagEditTest, MergeInterleavesInLogTimeOrderOneChannelPerTopic) {
   const BagInfo info = bag_info(path("xy.mcap"));
   ASSERT_EQ(info.topics.size(), 2u);
   EXPECT_EQ(info.topics[0].messages, 100u);
-  // Both files' recorder counts are kept, the second under its file's name.
-  EXPECT_EQ(info.scan.metadata.at("argus.recorder").at("stored.a"), "1");
-  EXPECT_EQ(info.scan.metadata.at("argus.recorder@y.mcap").at("stored.a"), "2");
+  // The recorder's counts are the merged file's.
+  EXPECT_EQ(info.scan.metadata.at("argus.recorder").at("stored.a"), "100");
+  EXPECT_EQ(info.topics[0].stored, 100);
 }
 
-TEST_F(BagEditTest, MergeRefusesATopicWithTwoTypes) {
+TEST_F(BagEditTest, MergeRefusesATopicWithTwoTypesOrTwoIdls) {
   const std::string x = write("x.mcap", 1'000'000'000);
   const std::string y = write("y.mcap", 1'000'000'000, "m::B");
   try {
@@ -140,6 +143,13 @@ TEST_F(BagEditTest, MergeRefusesATopicWithTwoTypes) {
     FAIL() << "two types on one topic were merged";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("'b' is m::A in"), std::string::npos) << e.what();
+  }
+  const std::string z = write("z.mcap", 1'000'000'000, "m::A", "1", "module m { struct A { double x; }; };");
+  try {
+    (void)merge_recordings({x, z}, path("xz.mcap"));
+    FAIL() << "one topic under two IDLs was merged";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("has another IDL in"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)merge_recordings({x}, path("xy.mcap")), Error);
 }
