@@ -204,7 +204,7 @@ class MessageIterator {
       throw py::stop_iteration();
     }
     Message out;
-    out.topic = topic_of(*m.topic);
+    out.topic = m.topic;
     out.sequence = m.sequence;
     out.log_time_ns = m.log_time_ns;
     out.publish_time_ns = m.publish_time_ns;
@@ -217,11 +217,6 @@ class MessageIterator {
   [[nodiscard]] bool busy() const { return busy_; }
 
  private:
-  std::shared_ptr<const record::RecordedTopic> topic_of(const record::RecordedTopic& t) {
-    auto& p = topics_[&t];
-    if (!p) p = std::make_shared<const record::RecordedTopic>(t);
-    return p;
-  }
   void finish() {
     if (finished_) return;
     finished_ = true;
@@ -240,7 +235,6 @@ class MessageIterator {
   OnDamage on_damage_;
   bool finished_ = false;
   bool busy_ = false;  // guarded by the GIL
-  std::map<const record::RecordedTopic*, std::shared_ptr<const record::RecordedTopic>> topics_;
 };
 
 OnDamage parse_on_damage(const std::string& s) {

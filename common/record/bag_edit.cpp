@@ -184,7 +184,7 @@ EditReport filter_recording(const std::string& in, const std::string& out, const
     std::error_code ec;
     fs::remove(out, ec);
     bool any_topic = false;
-    for (const auto& [id, t] : reader.topics()) any_topic = any_topic || o.topics.selected(t.topic);
+    for (const auto& [id, t] : reader.topics()) any_topic = any_topic || o.topics.selected(t->topic);
     if (!any_topic) throw usage_error("no topic of '" + in + "' is selected; it has: " + topics_of(in));
     throw usage_error("no message of the selected topics lies in the range");
   }

@@ -10,7 +10,9 @@ RecordingReader::RecordingReader(const std::string& path, ReadOptions options)
 
 void RecordingReader::add_channel(const ChannelRecord& c) {
   if (topics_.count(c.id) != 0) return;  // the summary repeats channels; the first one counts
-  RecordedTopic& t = topics_[c.id];
+  auto& slot = topics_[c.id];
+  slot = std::make_shared<RecordedTopic>();
+  RecordedTopic& t = *slot;
   t.channel_id = c.id;
   t.topic = c.topic;
   t.channel_metadata = c.metadata;
@@ -56,7 +58,7 @@ bool RecordingReader::pull() {
     if (sel == selected_.end() || !sel->second) continue;  // not chosen, or its channel is unknown
     if (m.log_time_ns < options_.start_ns || m.log_time_ns >= options_.end_ns) continue;
     heap_.push(Pending{options_.log_time_order ? m.log_time_ns : 0, order_++, m.log_time_ns,
-                       &topics_.at(m.channel_id), m, batch_.owner});
+                       topics_.at(m.channel_id), m, batch_.owner});
   }
   return true;
 }

@@ -37,7 +37,7 @@ struct RecordedTopic {
 };
 
 struct RecordedMessage {
-  const RecordedTopic* topic = nullptr;  ///< owned by the reader: valid while it lives
+  std::shared_ptr<const RecordedTopic> topic;  ///< shared with the reader: valid after it is gone
   uint32_t sequence = 0;
   uint64_t log_time_ns = 0;
   uint64_t publish_time_ns = 0;
@@ -64,14 +64,14 @@ class RecordingReader {
   /// What was read and skipped so far (complete after next() returned false).
   [[nodiscard]] const ScanReport& report() const { return scanner_.report(); }
   /// Topics seen so far, by channel id (all of them once the reading is done).
-  [[nodiscard]] const std::map<uint16_t, RecordedTopic>& topics() const { return topics_; }
+  [[nodiscard]] const std::map<uint16_t, std::shared_ptr<RecordedTopic>>& topics() const { return topics_; }
 
  private:
   struct Pending {
     uint64_t key_ns;  // the log time, or 0 in file order
     uint64_t order;   // file order: ties keep it
     uint64_t log_time_ns;
-    const RecordedTopic* topic;
+    std::shared_ptr<const RecordedTopic> topic;
     MessageView message;
     std::shared_ptr<const void> owner;
     bool operator>(const Pending& o) const {
@@ -88,7 +88,7 @@ class RecordingReader {
   uint64_t last_batch_start_ns_ = 0;
   uint64_t order_ = 0;
   std::map<uint16_t, SchemaRecord> schemas_;
-  std::map<uint16_t, RecordedTopic> topics_;
+  std::map<uint16_t, std::shared_ptr<RecordedTopic>> topics_;
   std::map<uint16_t, bool> selected_;
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> heap_;
 };

@@ -7,11 +7,15 @@ if(ARGUS_SANITIZE MATCHES "thread")
   # code is covered by ASan+UBSan instead.
   return()
 elseif(ARGUS_SANITIZE MATCHES "address")
-  # The interpreter is not instrumented: the ASan runtime has to come first (preloaded). Leak
-  # checking is off for these tests only: CPython does not free its own objects at exit.
+  # The interpreter is not instrumented: the ASan runtime has to come first (preloaded), and
+  # libstdc++ with it (else ASan's __cxa_throw interceptor finds no real one and the first C++
+  # exception aborts the interpreter). Leak checking is off for these tests only: CPython does
+  # not free its own objects at exit.
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND python_env "LD_PRELOAD=${libasan}" "ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND python_env "LD_PRELOAD=${libasan} ${libstdcxx}" "ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0")
 endif()
 foreach(suite recording live errors)
   add_test(NAME python_${suite}
