@@ -15,6 +15,7 @@
 #include "common/dds/cdr_decode.hpp"
 #include "common/dds/raw_type.hpp"
 #include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
 #include "common/dds/topics.hpp"
 #include "common/introspect/observer.hpp"
 
@@ -28,18 +29,6 @@ std::string cell(const std::string& s, size_t w) {
   return c + std::string(w + 2 - c.size(), ' ');
 }
 std::string num(double v, int digits) { return format::fixed(v, digits); }
-
-const char* state_name(msg::ServiceState s) {
-  switch (s) {
-    case msg::SERVICE_STARTING: return "STARTING";
-    case msg::SERVICE_READY: return "READY";
-    case msg::SERVICE_RUNNING: return "RUNNING";
-    case msg::SERVICE_DEGRADED: return "DEGRADED";
-    case msg::SERVICE_STOPPING: return "STOPPING";
-    case msg::SERVICE_FAILED: return "FAILED";
-  }
-  return "?";
-}
 
 // stdin in non-canonical mode while the monitor runs on a terminal (for 'q'); restored after.
 class KeyReader {
@@ -190,7 +179,7 @@ int run_monitor(const MonitorOptions& o, app::ShutdownSignal& shutdown, std::ost
         const auto& s = v.first;
         ServiceRow row;
         row.service = name;
-        row.state = state_name(s.state());
+        row.state = dds::state_name(s.state());
         row.text = s.text().to_string();
         row.pid = s.pid();
         row.messages_in = s.messages_in();

@@ -6,7 +6,7 @@
 #include "common/core/format.hpp"
 #include "common/core/install_paths.hpp"
 #include "common/dds/reader.hpp"
-#include "common/idl/cdr_walk.hpp"
+#include "common/idl/leading_stamp.hpp"
 #include "common/introspect/observer.hpp"
 #include "common/introspect/topic_tools.hpp"
 
@@ -56,14 +56,6 @@ std::string line_of(const Window& w, double scale, const char* unit, int digits)
   return s.str();
 }
 
-// True when the type starts with argus' Header (its stamp_ns is then the first 8 body bytes).
-bool starts_with_header(const idl::Type* t) {
-  if (t == nullptr || t->kind != idl::Kind::kStruct || t->members.empty()) return false;
-  const auto& h = t->members.front();
-  return h.name == "header" && h.type->kind == idl::Kind::kStruct && !h.type->members.empty() &&
-         h.type->members.front().name == "stamp_ns" && h.type->members.front().type->kind == idl::Kind::kInt64;
-}
-
 // Runs `on_sample` for each sample until count/signal, `on_print` every print period and once at the end.
 template <typename OnSample, typename OnPrint>
 void stats_loop(const StatsOptions& o, app::ShutdownSignal& shutdown, TopicTap& tap, OnSample on_sample,
@@ -92,7 +84,7 @@ int delay_topic(const StatsOptions& o, app::ShutdownSignal& shutdown, std::ostre
   idl::TypeRegistry registry;
   registry.load_folder(paths::idl_dir());
   const idl::TypePtr type = registry.find(tap.type_name());
-  const bool stamped = starts_with_header(type.get());
+  const bool stamped = type && idl::has_leading_stamp(*type);
   Window stamp_delay(o.window), transport(o.window);
   bool simulation_time = false;
   if (!o.json) {
@@ -106,17 +98,14 @@ int delay_topic(const StatsOptions& o, app::ShutdownSignal& shutdown, std::ostre
           transport.add(static_cast<double>(meta.reception_timestamp_ns - meta.source_timestamp_ns) * 1e-9);
         }
         if (!stamped) return;
-        try {
-          idl::CdrReader cdr = idl::CdrReader::of_payload(bytes);
-          const auto stamp = cdr.read<int64_t>();
-          const double d = static_cast<double>(meta.reception_timestamp_ns - stamp) * 1e-9;
-          // A stamp a day away from the wall clock is simulation time (LOCKSTEP), not a delay.
-          if (std::abs(d) > 86400) {
-            simulation_time = true;
-          } else {
-            stamp_delay.add(d);
-          }
-        } catch (const Error&) {
+        const auto stamp = idl::leading_stamp_ns(*type, bytes);
+        if (!stamp) return;
+        const double d = static_cast<double>(meta.reception_timestamp_ns - *stamp) * 1e-9;
+        // A stamp a day away from the wall clock is simulation time (LOCKSTEP), not a delay.
+        if (std::abs(d) > 86400) {
+          simulation_time = true;
+        } else {
+          stamp_delay.add(d);
         }
       },
       [&](uint64_t n) {

@@ -196,38 +196,28 @@ EditReport merge_recordings(const std::vector<std::string>& inputs, const std::s
   for (const auto& in : inputs) {
     if (same_file(in, out)) throw usage_error("the output must be another file than the input '" + in + "'");
   }
-  std::vector<std::unique_ptr<RecordingReader>> readers;
-  for (const auto& in : inputs) readers.push_back(std::make_unique<RecordingReader>(in));
+  MergedReader merged(inputs);
   McapWriter w(out, writer_options(c));
   ChannelCopier channels(w);
   EditReport r;
-  // The next message of each input; the earliest goes out (ties: the earlier input first).
-  std::vector<RecordedMessage> head(readers.size());
-  std::vector<bool> live(readers.size());
-  for (size_t i = 0; i < readers.size(); ++i) live[i] = readers[i]->next(head[i]);
-  for (;;) {
-    size_t best = readers.size();
-    for (size_t i = 0; i < readers.size(); ++i) {
-      if (live[i] && (best == readers.size() || head[i].log_time_ns < head[best].log_time_ns)) best = i;
-    }
-    if (best == readers.size()) break;
-    const RecordedMessage& m = head[best];
+  RecordedMessage m;
+  size_t from = 0;
+  while (merged.next(m, &from)) {
     if (r.total() == 0) r.first_log_ns = m.log_time_ns;
     r.last_log_ns = m.log_time_ns;
-    w.write(channels.channel(*m.topic, inputs[best]), m.sequence, m.log_time_ns, m.publish_time_ns, m.data);
+    w.write(channels.channel(*m.topic, inputs[from]), m.sequence, m.log_time_ns, m.publish_time_ns, m.data);
     ++r.messages[m.topic->topic];
-    live[best] = readers[best]->next(head[best]);
   }
   std::map<std::string, std::map<std::string, std::string>> written;
   std::vector<const std::map<std::string, std::string>*> recorders;
-  for (const auto& reader : readers) recorders.push_back(recorder_record(reader->report()));
+  for (size_t i = 0; i < merged.size(); ++i) recorders.push_back(recorder_record(merged.reader(i).report()));
   if (std::any_of(recorders.begin(), recorders.end(), [](const auto* p) { return p != nullptr; })) {
     written["argus.recorder"] = recorder_counts(r, recorders);
     w.add_metadata("argus.recorder", written["argus.recorder"]);
   }
-  for (size_t i = 0; i < readers.size(); ++i) {
-    add_problems(r, inputs[i], readers[i]->report());
-    for (const auto& [name, values] : readers[i]->report().metadata) {
+  for (size_t i = 0; i < merged.size(); ++i) {
+    add_problems(r, inputs[i], merged.reader(i).report());
+    for (const auto& [name, values] : merged.reader(i).report().metadata) {
       if (name == "argus.recorder") continue;  // written above, for the merged file
       auto it = written.find(name);
       if (it != written.end() && it->second == values) continue;

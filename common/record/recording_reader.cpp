@@ -81,4 +81,23 @@ bool RecordingReader::next(RecordedMessage& out) {
   return true;
 }
 
+MergedReader::MergedReader(const std::vector<std::string>& paths, const ReadOptions& options) {
+  for (const auto& p : paths) readers_.push_back(std::make_unique<RecordingReader>(p, options));
+  head_.resize(readers_.size());
+  live_.resize(readers_.size());
+  for (size_t i = 0; i < readers_.size(); ++i) live_[i] = readers_[i]->next(head_[i]);
+}
+
+bool MergedReader::next(RecordedMessage& out, size_t* input) {
+  size_t best = readers_.size();
+  for (size_t i = 0; i < readers_.size(); ++i) {
+    if (live_[i] && (best == readers_.size() || head_[i].log_time_ns < head_[best].log_time_ns)) best = i;
+  }
+  if (best == readers_.size()) return false;
+  out = std::move(head_[best]);
+  if (input != nullptr) *input = best;
+  live_[best] = readers_[best]->next(head_[best]);
+  return true;
+}
+
 }  // namespace argus::record

@@ -93,4 +93,22 @@ class RecordingReader {
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> heap_;
 };
 
+/// Several recordings as one: each read by a RecordingReader of its own (same options), the
+/// earliest of their next messages first (ties: the earlier input). `argus bag merge` and
+/// `argus-play A B ...` read with it.
+class MergedReader {
+ public:
+  /// Throws argus::Error (usage) when a file cannot be opened or is not MCAP.
+  MergedReader(const std::vector<std::string>& paths, const ReadOptions& options = {});
+  /// The next message; `input` (if given) is the index of the file it comes from.
+  bool next(RecordedMessage& out, size_t* input = nullptr);
+  [[nodiscard]] size_t size() const { return readers_.size(); }
+  [[nodiscard]] const RecordingReader& reader(size_t i) const { return *readers_[i]; }
+
+ private:
+  std::vector<std::unique_ptr<RecordingReader>> readers_;
+  std::vector<RecordedMessage> head_;
+  std::vector<bool> live_;
+};
+
 }  // namespace argus::record

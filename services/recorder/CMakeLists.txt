@@ -1,5 +1,5 @@
 # argus-record: DDS topics -> MCAP.
-add_library(recorder_core STATIC core/publish_time.cpp core/snapshot_buffer.cpp)
+add_library(recorder_core STATIC core/snapshot_buffer.cpp)
 target_include_directories(recorder_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(recorder_core PUBLIC argus_core argus_idl)
 argus_warnings(recorder_core)

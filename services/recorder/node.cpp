@@ -12,7 +12,7 @@
 #include "common/core/time.hpp"
 #include "common/dds/qos_profiles.hpp"
 #include "common/dds/topics.hpp"
-#include "services/recorder/core/publish_time.hpp"
+#include "common/idl/leading_stamp.hpp"
 
 namespace argus::recorder {
 namespace fs = std::filesystem;
@@ -182,7 +182,7 @@ size_t RecorderNode::drain() {
     while (sub.reader->take(sample, &meta)) {
       const auto log_time = static_cast<uint64_t>(log_clock_.at(meta.taken_monotonic_ns));
       std::optional<int64_t> stamp;
-      if (sub.idl) stamp = leading_stamp_ns(*sub.idl, sample.bytes);
+      if (sub.idl) stamp = idl::leading_stamp_ns(*sub.idl, sample.bytes);
       const auto publish_time = static_cast<uint64_t>(stamp.value_or(meta.source_timestamp_ns));
       ++sub.summary.stored;
       sub.summary.bytes += sample.bytes.size();

@@ -237,27 +237,16 @@ void ReplayNode::play_once(PlaySummary& s) {
   // Every input through the typed reader, each in its file order (a recording whose log times
   // step back is played as written, paced across the step), the inputs merged by log time
   // (ties: the earlier file first).
-  std::vector<std::unique_ptr<record::RecordingReader>> readers;
   record::ReadOptions ro;
   ro.models = false;
   ro.log_time_order = false;
-  for (const auto& file : inputs()) readers.push_back(std::make_unique<record::RecordingReader>(file, ro));
-  std::vector<record::RecordedMessage> head(readers.size());
-  std::vector<bool> live(readers.size());
-  for (size_t i = 0; i < readers.size(); ++i) live[i] = readers[i]->next(head[i]);
-  while (!stop()) {
-    size_t best = readers.size();
-    for (size_t i = 0; i < readers.size(); ++i) {
-      if (live[i] && (best == readers.size() || head[i].log_time_ns < head[best].log_time_ns)) best = i;
-    }
-    if (best == readers.size()) break;
-    handle(head[best]);
-    live[best] = readers[best]->next(head[best]);
-  }
+  record::MergedReader merged(inputs(), ro);
+  record::RecordedMessage m;
+  while (!stop() && merged.next(m)) handle(m);
   if (s.loops == 0) {
-    for (size_t i = 0; i < readers.size(); ++i) {
-      for (const auto& p : readers[i]->report().problems) {
-        s.problems.push_back(readers.size() > 1 ? inputs()[i] + ": " + p : p);
+    for (size_t i = 0; i < merged.size(); ++i) {
+      for (const auto& p : merged.reader(i).report().problems) {
+        s.problems.push_back(merged.size() > 1 ? inputs()[i] + ": " + p : p);
       }
     }
   }

@@ -5,7 +5,7 @@
 #include "argus/msg/sensorPubSubTypes.h"
 #include "argus/msg/systemPubSubTypes.h"
 #include "common/core/error.hpp"
-#include "services/recorder/core/publish_time.hpp"
+#include "common/idl/leading_stamp.hpp"
 #include "services/recorder/core/snapshot_buffer.hpp"
 #include "common/core/topic_filter.hpp"
 #include "services/recorder/node.hpp"
@@ -38,14 +38,14 @@ TEST(PublishTime, ReadsTheHeaderStampOfAnyArgusMessage) {
   msg::Image image;
   image.header().stamp_ns(1'700'000'000'123'456'789LL);
   image.data().assign(10, 1);
-  EXPECT_EQ(leading_stamp_ns(*reg.find("argus::msg::Image"), serialize<msg::ImagePubSubType>(image)),
+  EXPECT_EQ(idl::leading_stamp_ns(*reg.find("argus::msg::Image"), serialize<msg::ImagePubSubType>(image)),
             1'700'000'000'123'456'789LL);
   msg::Clock clock;
   clock.stamp_ns(-42);
-  EXPECT_EQ(leading_stamp_ns(*reg.find("argus::msg::Clock"), serialize<msg::ClockPubSubType>(clock)), -42);
+  EXPECT_EQ(idl::leading_stamp_ns(*reg.find("argus::msg::Clock"), serialize<msg::ClockPubSubType>(clock)), -42);
   // Geometry types have no stamp.
-  EXPECT_FALSE(has_leading_stamp(*reg.find("argus::msg::Pose")));
-  EXPECT_FALSE(leading_stamp_ns(*reg.find("argus::msg::Image"), std::vector<uint8_t>{0, 1, 0, 0}).has_value());
+  EXPECT_FALSE(idl::has_leading_stamp(*reg.find("argus::msg::Pose")));
+  EXPECT_FALSE(idl::leading_stamp_ns(*reg.find("argus::msg::Image"), std::vector<uint8_t>{0, 1, 0, 0}).has_value());
 }
 
 TEST(RecorderNames, SplitPartsAreNumbered) {

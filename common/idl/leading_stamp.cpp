@@ -1,20 +1,20 @@
-#include "services/recorder/core/publish_time.hpp"
+#include "common/idl/leading_stamp.hpp"
 
-namespace argus::recorder {
+namespace argus::idl {
 
-bool has_leading_stamp(const idl::Type& type) {
-  const idl::Type* t = &type;
+bool has_leading_stamp(const Type& type) {
+  const Type* t = &type;
   // Descend through leading struct members: Header { stamp_ns ... } or stamp_ns itself.
-  for (int depth = 0; depth < 4 && t->kind == idl::Kind::kStruct && !t->members.empty(); ++depth) {
-    const idl::Member& first = t->members.front();
+  for (int depth = 0; depth < 4 && t->kind == Kind::kStruct && !t->members.empty(); ++depth) {
+    const Member& first = t->members.front();
     if (!first.array_dims.empty()) return false;
-    if (first.type->kind == idl::Kind::kInt64 && first.name == "stamp_ns") return true;
+    if (first.type->kind == Kind::kInt64 && first.name == "stamp_ns") return true;
     t = first.type.get();
   }
   return false;
 }
 
-std::optional<int64_t> leading_stamp_ns(const idl::Type& type, std::span<const uint8_t> payload) {
+std::optional<int64_t> leading_stamp_ns(const Type& type, std::span<const uint8_t> payload) {
   // A leading int64 sits at body offset 0 in XCDR1 (aligned to 8 from the body start).
   if (!has_leading_stamp(type) || payload.size() < 12 || payload[0] != 0 || payload[1] > 1) {
     return std::nullopt;
@@ -27,4 +27,4 @@ std::optional<int64_t> leading_stamp_ns(const idl::Type& type, std::span<const u
   return static_cast<int64_t>(v);
 }
 
-}  // namespace argus::recorder
+}  // namespace argus::idl
