@@ -28,6 +28,9 @@ struct Blob {
   cv::Point2d centroid_px;      ///< mean of its pixel positions (x right, y down)
   cv::Rect bounding_box;        ///< [px]
   cv::Point2d bottom_px;        ///< mean x of its lowest row, and that row (the foot point)
+  /// Pixels of the component that changed since the frame before (a detector that subtracts
+  /// a background sets it: it tells a moving object from a still one). 0 where not computed.
+  int moving_px = 0;
 };
 
 /// Binary motion mask (CV_8UC1, 0 or 255) of the two frames.

@@ -21,7 +21,14 @@ SurveillanceParams params_of(const config::SurveillanceTrackerConfig& cfg) {
   p.detector.frame_difference_lag = static_cast<int>(d.frame_difference_lag());
   p.detector.background = d.background();
   p.detector.background_threshold = d.background_threshold();
-  p.detector.background_stable_frames = static_cast<int>(d.background_stable_frames());
+  p.detector.background_learning_rate = d.background_learning_rate();
+  p.detector.background_absorb_frames = static_cast<int>(d.background_absorb_frames());
+  p.detector.ghost_edge_ratio = d.ghost_edge_ratio();
+  p.detector.gain_compensation = d.gain_compensation();
+  p.detector.shadow_ratio_min = d.shadow_ratio_min();
+  p.detector.shadow_ratio_max = d.shadow_ratio_max();
+  p.detector.group_gap_frac = d.group_gap_frac();
+  p.detector.group_max_width_over_height = d.group_max_width_over_height();
   p.detector.max_blobs = static_cast<int>(d.max_blobs());
 
   const auto& t = cfg.tracker();
@@ -38,6 +45,11 @@ SurveillanceParams params_of(const config::SurveillanceTrackerConfig& cfg) {
   p.tracker.suppress_fragment_births = t.suppress_fragment_births();
   p.tracker.fragment_margin_px = t.fragment_margin_px();
   p.tracker.max_stamp_gap_s = t.max_stamp_gap_s();
+  p.tracker.merge_inside_fraction = t.merge_inside_fraction();
+  p.tracker.group_area_ratio = t.group_area_ratio();
+  p.tracker.group_velocity_decay = t.group_velocity_decay();
+  p.tracker.confirm_motion_hits = static_cast<int>(t.confirm_motion_hits());
+  p.tracker.motion_min_fraction = t.motion_min_fraction();
 
   for (const auto& g : cfg.ground_points()) {
     p.ground.image_points_px.emplace_back(g.image_x_px(), g.image_y_px());

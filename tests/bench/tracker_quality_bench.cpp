@@ -13,11 +13,12 @@
 //   build/bench/tracker_quality_bench [--sets tuned|held-out|all] [--write DIR] [--vtest]
 //
 // --sets tuned is what the defaults were chosen on; held-out sets are for reporting only.
-// --write DIR writes the first clip of each set as PNG frames, truth.csv and a contact sheet
+// --write DIR writes the first clip of each set as PNG frames, the detector's masks, truth.csv and a contact sheet
 // with the truth (green) and both trackers' boxes (ours red, MOG2 blue).
 // --vtest also runs both on vtest.avi (no truth): counts that need none.
 // ARGUS_DIAG=1 in the environment prints every argus box that is a part of a person beside
-// that person's good box (what to look at when precision is low).
+// that person's good box (what to look at when precision is low), and every person no
+// confirmed box matched, with the frame's tracks and blobs (when recall is low).
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
@@ -82,8 +83,18 @@ void draw(cv::Mat& img, const cv::Rect2d& r, const cv::Scalar& colour, uint64_t 
               colour, 1);
 }
 
+struct Coverage {
+  uint64_t people = 0, by_blob = 0, by_track = 0;
+  void add(const Coverage& c) {
+    people += c.people;
+    by_blob += c.by_blob;
+    by_track += c.by_track;
+  }
+};
+
 struct ClipOutput {
   MotSummary ours, base;
+  Coverage coverage;
   double ours_ms = 0, base_ms = 0;
 };
 
@@ -154,11 +165,44 @@ ClipOutput run_clip(const eval::Scene& scene, const SurveillanceParams& params, 
     const std::vector<MotBox> ours_boxes = eval::confirmed_boxes(r.tracks);
     eval::score_frame(acc_ours, f.truth, ours_boxes);
     false_boxes.add(f.truth, ours_boxes);
+    // The detector's ceiling: people a blob covers (IoU > 0.3), beside people a confirmed track covers.
+    for (const auto& t : f.truth) {
+      if (t.visible < eval::kMinVisible) continue;
+      double bb = 0, bt = 0;
+      for (const auto& b : r.blobs) bb = std::max(bb, iou(t.box_px, cv::Rect2d(b.bounding_box)));
+      for (const auto& h : ours_boxes) bt = std::max(bt, iou(t.box_px, h.box_px));
+      ++out.coverage.people;
+      out.coverage.by_blob += bb > eval::kMinIou;
+      out.coverage.by_track += bt > eval::kMinIou;
+    }
+    if (std::getenv("ARGUS_DIAG")) {  // every person no confirmed box matched, with the tracks and blobs of the frame
+      for (const auto& t : f.truth) {
+        if (t.visible < eval::kMinVisible) continue;
+        double best = 0;
+        for (const auto& h : ours_boxes) best = std::max(best, iou(t.box_px, h.box_px));
+        if (best > eval::kMinIou) continue;
+        std::printf("miss: frame %d id %llu %.0fx%.0f at (%.0f,%.0f) vis %.2f paused %d best iou %.2f blobs %zu tracks %zu\n", k,
+                    static_cast<unsigned long long>(t.id), t.box_px.width, t.box_px.height, t.box_px.x, t.box_px.y,
+                    t.visible, t.paused ? 1 : 0, best, r.blobs.size(), r.tracks.size());
+        {
+          for (const auto& tr : r.tracks) {
+            std::printf("   track %llu %s %.0fx%.0f at (%.0f,%.0f) misses %u group %d\n", static_cast<unsigned long long>(tr.id),
+                        to_string(tr.state), tr.box_px.width, tr.box_px.height, tr.box_px.x, tr.box_px.y, tr.misses, tr.in_group ? 1 : 0);
+          }
+          for (const auto& b : r.blobs) {
+            std::printf("   blob %dx%d at (%d,%d) area %d moving %d\n", b.bounding_box.width, b.bounding_box.height, b.bounding_box.x,
+                        b.bounding_box.y, b.area_px, b.moving_px);
+          }
+        }
+      }
+    }
     eval::score_frame(acc_base, f.truth, base_boxes);
     if (!write_dir.empty()) {
       char name[64];
       std::snprintf(name, sizeof name, "/frame_%04d.png", k);
       cv::imwrite(write_dir + name, f.bgr);
+      std::snprintf(name, sizeof name, "/mask_%04d.png", k);  // the detector's foreground
+      cv::imwrite(write_dir + name, ours.detector().mask());
       for (const auto& t : f.truth) {
         truth_csv << k << ',' << f.stamp_ns << ',' << t.id << ',' << t.box_px.x << ',' << t.box_px.y << ','
                   << t.box_px.width << ',' << t.box_px.height << ',' << t.visible << ',' << t.paused << '\n';
@@ -271,6 +315,7 @@ int main(int argc, char** argv) {
     std::printf("argus-surveillance config: %s; clips 384x288 grey at 10 Hz; one thread\n\n", config_path.c_str());
     print_header();
     Totals all_ours[2], all_base[2];
+    Coverage coverage[2];
     FalseBoxes false_boxes;
     for (const auto& set : eval::standard_sets(data)) {
       if ((which == "tuned" && set.held_out) || (which == "held-out" && !set.held_out)) continue;
@@ -285,6 +330,7 @@ int main(int argc, char** argv) {
         ours.add(c.ours, c.ours_ms, static_cast<uint64_t>(scene.frames));
         base.add(c.base, c.base_ms, static_cast<uint64_t>(scene.frames));
         all_ours[set.held_out].add(c.ours, c.ours_ms, static_cast<uint64_t>(scene.frames));
+        coverage[set.held_out].add(c.coverage);
         all_base[set.held_out].add(c.base, c.base_ms, static_cast<uint64_t>(scene.frames));
       }
       const char* split = set.held_out ? "unseen" : "tuned";
@@ -297,6 +343,10 @@ int main(int argc, char** argv) {
       if (all_ours[h].frames == 0) continue;
       print_row(h ? "ALL unseen" : "ALL tuned", "", "argus", all_ours[h]);
       print_row(h ? "ALL unseen" : "ALL tuned", "", "MOG2+IoU", all_base[h]);
+      const Coverage& c = coverage[h];
+      std::printf("  people (>= %.0f %% visible) a blob covers (IoU > %.1f, the detector's ceiling): %.3f; a confirmed argus track: %.3f\n",
+                  100 * eval::kMinVisible, eval::kMinIou, static_cast<double>(c.by_blob) / static_cast<double>(std::max<uint64_t>(1, c.people)),
+                  static_cast<double>(c.by_track) / static_cast<double>(std::max<uint64_t>(1, c.people)));
       std::printf("  speed argus / MOG2+IoU: %.1fx; targets: MOTA >= 0.85 and above MOG2, >= 500 frames/s, >= 2x MOG2\n",
                   all_ours[h].fps() / std::max(1e-9, all_base[h].fps()));
     }

@@ -45,8 +45,17 @@ void validate(const DetectorParams& d) {
           "needs frame_differencing or background (or both)");
   require(d.background_threshold > 0.0 && d.background_threshold < 255.0, "detector.background_threshold",
           "must be in (0, 255)");
-  require(d.background_stable_frames >= 2 && d.background_stable_frames <= 254,
-          "detector.background_stable_frames", "must be in [2, 254]");
+  require(d.background_learning_rate > 0.0 && d.background_learning_rate <= 1.0,
+          "detector.background_learning_rate", "must be in (0, 1]");
+  require(d.background_absorb_frames >= 2 && d.background_absorb_frames <= 254,
+          "detector.background_absorb_frames", "must be in [2, 254]");
+  require(d.ghost_edge_ratio >= 0.0 && d.ghost_edge_ratio <= 10.0, "detector.ghost_edge_ratio", "must be in [0, 10]");
+  require(d.shadow_ratio_min >= 0.0 && d.shadow_ratio_min < 1.0, "detector.shadow_ratio_min", "must be in [0, 1)");
+  require(d.shadow_ratio_min == 0.0 || (d.shadow_ratio_max > d.shadow_ratio_min && d.shadow_ratio_max < 1.0),
+          "detector.shadow_ratio_max", "must be in (shadow_ratio_min, 1)");
+  require(d.group_gap_frac >= 0.0 && d.group_gap_frac <= 2.0, "detector.group_gap_frac", "must be in [0, 2]");
+  require(d.group_max_width_over_height > 0.0 && d.group_max_width_over_height <= 10.0,
+          "detector.group_max_width_over_height", "must be in (0, 10]");
   require(d.max_blobs >= 1 && d.max_blobs <= 4096, "detector.max_blobs", "must be in [1, 4096]");
 }
 
@@ -61,6 +70,16 @@ void validate(const TrackerParams& t) {
           "must be >= tracker.lost_after_misses");
   require(t.fragment_margin_px >= 0.0 && std::isfinite(t.fragment_margin_px), "tracker.fragment_margin_px",
           "must be finite and >= 0");
+  require(t.merge_inside_fraction >= 0.0 && t.merge_inside_fraction <= 1.0, "tracker.merge_inside_fraction",
+          "must be in [0, 1]");
+  require(t.group_area_ratio == 0.0 || (t.group_area_ratio >= 1.0 && t.group_area_ratio <= 100.0),
+          "tracker.group_area_ratio", "must be 0 or in [1, 100]");
+  require(t.group_velocity_decay >= 0.0 && t.group_velocity_decay <= 1.0, "tracker.group_velocity_decay",
+          "must be in [0, 1]");
+  require(t.confirm_motion_hits >= 0 && t.confirm_motion_hits <= 1000, "tracker.confirm_motion_hits",
+          "must be in [0, 1000]");
+  require(t.motion_min_fraction >= 0.0 && t.motion_min_fraction <= 1.0, "tracker.motion_min_fraction",
+          "must be in [0, 1]");
 }
 
 void validate(const ZoneParams& z) {

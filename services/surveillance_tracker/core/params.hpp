@@ -35,21 +35,49 @@ struct DetectorParams {
   /// frame and would look still (the plaza test uses 6 at 30 Hz; vtest at 10 Hz needs 1).
   bool frame_differencing = true;
   int frame_difference_lag = 1;
-  /// Differencing against a running background (the issue's option). A pixel whose
-  /// difference to the frame `frame_difference_lag` back stayed at or below
-  /// `differencing.threshold` for `background_stable_frames` frames in a row takes its
-  /// current value as background (a still pixel is background; this also absorbs slow light changes). Where a pixel has a
-  /// background, |frame − background| alone decides (a sharper silhouette and foot point than
-  /// frame differencing, which also marks the strip a target has just left); until it has
-  /// one, frame differencing decides, so a target present in the first frame leaves no lasting
-  /// "ghost". Warm-up: the first lag + `background_stable_frames` frames. The price: a uniform
-  /// target that stays still on a pixel that long becomes background there.
+  /// Background subtraction with selective update (issue 23): the background is the first
+  /// frame, then a running average with `background_learning_rate` of every pixel that is not
+  /// foreground (a person's pixels never leak into it, however uniform the coat or however
+  /// long they stand). |frame − gain · background| > `background_threshold` is foreground;
+  /// frame differencing decides only where it is off. What frame differencing still does:
+  /// it tells the pixels that change (Blob::moving_px), which tells a person from a "ghost"
+  /// (the background where someone stood in the first frame) and from a thing put down.
   bool background = true;
-  /// [grey levels] |frame − background| above this is foreground. > 0.
+  /// [grey levels] |frame − gain · background| above this is foreground. > 0.
   double background_threshold = 20.0;
-  /// [frames] 2..254. Longer: a slow uniform target is less likely absorbed; shorter: a
-  /// shorter warm-up and quicker recovery after a scene change.
-  int background_stable_frames = 30;
+  /// Per frame, the weight of the new frame in the background where it is background
+  /// (0.05: a time constant of 20 frames, 2 s at 10 Hz: slow light drifts are followed, a
+  /// person walking through at 1 px per frame is not learnt). In (0, 1].
+  double background_learning_rate = 0.05;
+  /// [frames] Foreground that has not changed for this many frames, outside the boxes the
+  /// tracker asks to keep (detect()'s `keep`: its moving, confirmed tracks), becomes
+  /// background at once: ghosts, things put down, a region the light has changed. A tracked
+  /// person who stops is kept. 2..254.
+  int background_absorb_frames = 20;
+  /// Ghosts (the background where someone stood in the first frame, or where a thing stood
+  /// long enough to be learnt and left): a component of which fewer than 2 % of the pixels
+  /// changed is a ghost when the frame has fewer edges along its outline than
+  /// `ghost_edge_ratio` times what the background has there; its pixels become background at
+  /// once and it is no blob. A real object that stands keeps its outline in the frame.
+  /// 0 = off (ghosts are absorbed after background_absorb_frames only). In [0, 10].
+  double ghost_edge_ratio = 1.0;
+  /// Global gain compensation: the ratio frame / background over the pixels that were
+  /// background in the previous frame scales the background before the comparison (flicker,
+  /// auto exposure, a light switched on). Clamped to [0.5, 2].
+  bool gain_compensation = true;
+  /// Shadows (grey images: only the ratio is known): a pixel darker than the background by a
+  /// ratio in [shadow_ratio_min, shadow_ratio_max] is not foreground. 0 = off. The price, as
+  /// in MOG2: a coat a little darker than the ground behind it is taken for a shadow there.
+  double shadow_ratio_min = 0.0;
+  double shadow_ratio_max = 0.9;
+  /// Grouping by geometry (a person's parts come apart where their clothes match the scene):
+  /// two blobs whose columns overlap by at least half the narrower one, with a vertical gap
+  /// of at most `group_gap_frac` times the taller one, are one object, unless their union box
+  /// would be wider than `group_max_width_over_height` times its height (people side by side
+  /// stay apart: their columns do not overlap; one above the other far apart: the gap).
+  /// group_gap_frac 0 = no grouping.
+  double group_gap_frac = 0.3;
+  double group_max_width_over_height = 1.2;
   /// At most this many blobs per frame, the largest kept (a flicker of the whole image must
   /// not make thousands of tracks). >= 1.
   int max_blobs = 64;
@@ -81,6 +109,25 @@ struct TrackerParams {
   bool suppress_fragment_births = true;
   /// [px, input] Margin by which a confirmed track's box is grown for that test.
   double fragment_margin_px = 4.0;
+  /// Fragments joined before the assignment (issue 23): blobs lying for at least
+  /// `merge_inside_fraction` of their box inside exactly one confirmed track's predicted box
+  /// (grown by fragment_margin_px) are one measurement of that track, so its box stays the
+  /// whole person when the detector sees them in parts. 0 = off. In [0, 1].
+  double merge_inside_fraction = 0.7;
+  /// Occlusion groups: a blob over at least half of the predicted boxes of two or more
+  /// confirmed tracks, and larger than `group_area_ratio` times the largest of them, is the
+  /// group (two people who meet or cross), not a measurement of one of them. Each finds its
+  /// part in it by mean shift of its predicted box on the foreground mask (when the tracker is
+  /// given one), else is predicted inside it (velocity decaying by `group_velocity_decay` per
+  /// frame); neither counts a miss while the group lasts, and the assignment takes them up
+  /// when it parts. 0 = off (the nearest track takes the group's blob).
+  double group_area_ratio = 1.4;
+  double group_velocity_decay = 0.8;
+  /// A tentative track is confirmed only after this many hits on blobs whose pixels changed
+  /// (Blob::moving_px >= motion_min_fraction of its area): the background where someone stood
+  /// (a ghost) or a thing put down does not move, and makes no track. 0 = off.
+  int confirm_motion_hits = 2;
+  double motion_min_fraction = 0.05;
   /// [s] dt beyond this is a gap, not motion: the filters predict nothing across it (a track
   /// would otherwise be carried off by velocity x an hour when the wall clock steps ahead).
   double max_stamp_gap_s = 2.0;

@@ -34,14 +34,24 @@ const FrameResult& SurveillanceTracker::step(const cv::Mat& bgr_or_grey, int64_t
   result_.frame_index = counters_.frames++;
   result_.events.clear();
   const cv::Size previous_size = detector_.input_size();
-  if (!detector_.detect(bgr_or_grey, result_.blobs)) {
+  // People the tracker follows are kept in the foreground when they stop (the detector
+  // would absorb a still region after background_absorb_frames): the boxes of the confirmed
+  // tracks that have moved, from the previous frame, grown by a tenth.
+  keep_.clear();
+  for (const Track& t : result_.tracks) {
+    if (t.state != TrackState::kConfirmed || t.moving_hits == 0) continue;
+    const double mx = 0.1 * t.box_px.width, my = 0.1 * t.box_px.height;
+    keep_.emplace_back(t.box_px.x - mx, t.box_px.y - my, t.box_px.width + 2 * mx, t.box_px.height + 2 * my);
+  }
+  if (!detector_.detect(bgr_or_grey, result_.blobs, keep_)) {
     ++counters_.rejected_frames;
     result_.frame_ok = false;
     return result_;
   }
   if (previous_size != cv::Size() && previous_size != bgr_or_grey.size()) ++counters_.size_changes;
   result_.frame_ok = true;
-  tracker_->update(result_.blobs, stamp_ns, result_.tracks, counters_);
+  tracker_->update(result_.blobs, stamp_ns, result_.tracks, counters_,
+                   {&detector_.mask(), static_cast<double>(params_.detector.downscale)});
   zones_.update(result_.tracks, stamp_ns, result_.events);
   return result_;
 }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "common/estimation/homography.hpp"
 #include "services/surveillance_tracker/core/detector.hpp"
@@ -50,6 +51,7 @@ class SurveillanceTracker {
   ZoneMonitor zones_;
   Counters counters_;
   FrameResult result_;
+  std::vector<cv::Rect2d> keep_;  // boxes the detector must not absorb (reused)
 };
 
 }  // namespace argus::surveillance

@@ -13,6 +13,17 @@ constexpr double kForbidden = std::numeric_limits<double>::infinity();
 
 Eigen::Vector2d to_eigen(const cv::Point2d& p) { return {p.x, p.y}; }
 
+// b folded into a (one object's fragments): areas add, the centroid is area-weighted, the box
+// is the union, the foot point is the lower one's.
+void fold_blob(vision::Blob& a, const vision::Blob& b) {
+  const double wa = a.area_px, wb = b.area_px, sum = std::max(1.0, wa + wb);
+  a.centroid_px = (a.centroid_px * wa + b.centroid_px * wb) / sum;
+  if (b.bottom_px.y > a.bottom_px.y) a.bottom_px = b.bottom_px;
+  a.bounding_box |= b.bounding_box;
+  a.area_px += b.area_px;
+  a.moving_px += b.moving_px;
+}
+
 }  // namespace
 
 MultiTargetTracker::MultiTargetTracker(const TrackerParams& params, const estimation::GroundPlaneMap* ground)
@@ -53,6 +64,7 @@ void MultiTargetTracker::correct(Slot& s, const vision::Blob& blob, int blob_ind
   ++t.hits;
   t.misses = 0;
   t.blob_index = blob_index;
+  if (blob.area_px > 0 && blob.moving_px >= params_.motion_min_fraction * blob.area_px) ++t.moving_hits;
   update_ground(s, dt_s, true);
 }
 
@@ -72,7 +84,8 @@ void MultiTargetTracker::advance_state(Slot& s, Counters& counters) const {
   Track& t = s.track;
   switch (t.state) {
     case TrackState::kTentative:
-      if (t.misses == 0 && t.hits >= static_cast<uint32_t>(params_.confirm_hits)) {
+      if (t.misses == 0 && t.hits >= static_cast<uint32_t>(params_.confirm_hits) &&
+          t.moving_hits >= static_cast<uint32_t>(params_.confirm_motion_hits)) {
         t.state = TrackState::kConfirmed;
         ++counters.tracks_confirmed;
       }
@@ -98,8 +111,146 @@ bool MultiTargetTracker::is_fragment(const vision::Blob& blob) const {
   return false;
 }
 
+bool MultiTargetTracker::in_box(const Eigen::Vector2d& p, const cv::Rect2d& b) {
+  return p.x() >= b.x && p.x() <= b.x + b.width && p.y() >= b.y && p.y() <= b.y + b.height;
+}
+
+// Occlusion groups (TrackerParams::group_area_ratio): blobs over at least half of the
+// predicted boxes of two or more confirmed tracks, and larger than the largest of them by the
+// ratio. group_of_track_[i]: the group blob of track i, -1: none.
+void MultiTargetTracker::find_groups(std::span<const vision::Blob> blobs) {
+  group_blob_.assign(blobs.size(), 0);
+  group_of_track_.assign(slots_.size(), -1);
+  if (params_.group_area_ratio <= 0.0) return;
+  for (std::size_t j = 0; j < blobs.size(); ++j) {
+    const cv::Rect2d box(blobs[j].bounding_box);
+    members_.clear();
+    double largest = 0.0;
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      const cv::Rect2d& p = predicted_box_[i];
+      if (slots_[i].track.state != TrackState::kConfirmed || group_of_track_[i] >= 0 ||
+          (p & box).area() < 0.5 * p.area()) {
+        continue;
+      }
+      members_.push_back(static_cast<int>(i));
+      largest = std::max(largest, p.area());
+    }
+    if (members_.size() < 2 || box.area() <= params_.group_area_ratio * largest) continue;
+    group_blob_[j] = 1;
+    for (const int i : members_) group_of_track_[idx(i)] = static_cast<int>(j);
+  }
+}
+
+// Track i's part of its group's blob: its predicted box, moved by mean shift onto the
+// foreground pixels inside the group (three steps to the centroid of the pixels under the
+// box). False without a foreground mask or when too little of it is under the box.
+bool MultiTargetTracker::split_from_group(int i, const cv::Rect2d& group, const Foreground& fg, vision::Blob& part) const {
+  if (fg.mask == nullptr || fg.mask->empty()) return false;
+  const cv::Mat& mask = *fg.mask;
+  const double s = fg.scale;
+  cv::Rect2d box = predicted_box_[idx(i)];
+  const cv::Rect bounds({0, 0}, mask.size());
+  double count = 0;
+  for (int step = 0; step < 3; ++step) {
+    const cv::Rect2d area = box & group;
+    const cv::Rect w = cv::Rect(cv::Point(static_cast<int>(std::floor(area.x / s)), static_cast<int>(std::floor(area.y / s))),
+                                cv::Point(static_cast<int>(std::ceil((area.x + area.width) / s)),
+                                          static_cast<int>(std::ceil((area.y + area.height) / s)))) &
+                       bounds;
+    double sx = 0, sy = 0;
+    count = 0;
+    for (int y = w.y; y < w.y + w.height; ++y) {
+      const uint8_t* m = mask.ptr<uint8_t>(y);
+      for (int x = w.x; x < w.x + w.width; ++x) {
+        if (!m[x]) continue;
+        sx += x;
+        sy += y;
+        ++count;
+      }
+    }
+    if (count * s * s < 0.1 * box.area()) return false;
+    const double cx = (sx / count + 0.5) * s - 0.5, cy = (sy / count + 0.5) * s - 0.5;
+    box.x = cx - 0.5 * box.width;
+    box.y = cy - 0.5 * box.height;
+  }
+  const Slot& slot = slots_[idx(i)];
+  const Eigen::Vector2d shift = Eigen::Vector2d(box.x, box.y) - Eigen::Vector2d(predicted_box_[idx(i)].x, predicted_box_[idx(i)].y);
+  const Eigen::Vector2d c = predicted_[idx(i)] + shift;
+  part.centroid_px = {c.x(), c.y()};
+  part.bottom_px = {c.x() + slot.bottom_offset_px.x(), c.y() + slot.bottom_offset_px.y()};
+  part.bounding_box = cv::Rect(cv::Point(static_cast<int>(std::lround(box.x)), static_cast<int>(std::lround(box.y))),
+                               cv::Size(static_cast<int>(std::lround(box.width)), static_cast<int>(std::lround(box.height))));
+  part.area_px = static_cast<int>(std::lround(count * s * s));
+  part.moving_px = part.area_px;
+  return true;
+}
+
+// The measurements the assignment sees: every blob, except that the fragments lying inside
+// exactly one confirmed track's predicted box are joined into one (TrackerParams::
+// merge_inside_fraction). Groups are measurements flagged as such.
+void MultiTargetTracker::merge_fragments(std::span<const vision::Blob> blobs) {
+  measurements_.clear();
+  claim_.assign(blobs.size(), -1);
+  if (params_.merge_inside_fraction > 0.0) {
+    const double m = params_.fragment_margin_px;
+    for (std::size_t j = 0; j < blobs.size(); ++j) {
+      if (group_blob_[j]) continue;
+      const cv::Rect2d box(blobs[j].bounding_box);
+      int owner = -1, owners = 0;
+      for (std::size_t i = 0; i < slots_.size(); ++i) {
+        if (slots_[i].track.state != TrackState::kConfirmed) continue;
+        const cv::Rect2d& p = predicted_box_[i];
+        const cv::Rect2d grown(p.x - m, p.y - m, p.width + 2 * m, p.height + 2 * m);
+        if ((box & grown).area() >= params_.merge_inside_fraction * box.area()) {
+          owner = static_cast<int>(i);
+          ++owners;
+        }
+      }
+      if (owners == 1) claim_[j] = owner;
+    }
+  }
+  // One measurement per track's claimed blobs (in blob order, so the first is where it
+  // starts), then every unclaimed blob.
+  std::vector<int> first_of_track(slots_.size(), -1);
+  for (std::size_t j = 0; j < blobs.size(); ++j) {
+    const int owner = claim_[j];
+    if (owner >= 0 && first_of_track[idx(owner)] >= 0) {
+      Measurement& z = measurements_[idx(first_of_track[idx(owner)])];
+      // Not beyond a quarter more than the track's box: fragments of the person, not a
+      // neighbour's, and no box that grows on itself frame after frame.
+      const cv::Rect2d u = cv::Rect2d(z.blob.bounding_box | blobs[j].bounding_box);
+      if (u.area() <= 1.25 * predicted_box_[idx(owner)].area()) {
+        fold_blob(z.blob, blobs[j]);
+        z.parts.push_back(static_cast<int>(j));
+        continue;
+      }
+      claim_[j] = -1;
+    }
+    if (claim_[j] >= 0) first_of_track[idx(owner)] = static_cast<int>(measurements_.size());
+    measurements_.push_back({blobs[j], static_cast<int>(j), {static_cast<int>(j)}, group_blob_[j] != 0});
+  }
+}
+
+void MultiTargetTracker::hold_in_group(Slot& s, const cv::Rect2d& group, double dt_s) {
+  s.image.coast(dt_s);
+  // People who meet slow down and stand: the prediction must not carry them out of the group.
+  Eigen::Vector2d p = s.image.position();
+  p.x() = std::clamp(p.x(), group.x, group.x + group.width);
+  p.y() = std::clamp(p.y(), group.y, group.y + group.height);
+  s.image.initialise(p, s.image.velocity() * params_.group_velocity_decay);
+  Track& t = s.track;
+  t.centroid_px = s.image.position();
+  t.velocity_px_per_s = s.image.velocity();
+  t.bottom_px = t.centroid_px + s.bottom_offset_px;
+  t.box_px.x = t.centroid_px.x() + s.box_offset_px.x();
+  t.box_px.y = t.centroid_px.y() + s.box_offset_px.y();
+  t.blob_index = -1;
+  t.in_group = true;
+  update_ground(s, dt_s, false);
+}
+
 void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t stamp_ns, std::vector<Track>& tracks,
-                                Counters& counters) {
+                                Counters& counters, const Foreground& foreground) {
   double dt_s = 0.0;
   if (last_stamp_ns_) {
     if (stamp_ns > *last_stamp_ns_) {
@@ -117,26 +268,55 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
   // and the next frame's dt is a frame period again instead of zero until the old time.
   last_stamp_ns_ = stamp_ns;
 
-  // Gated cost matrix: distance [px] from each track's predicted centroid to each blob's.
   const int n_tracks = static_cast<int>(slots_.size());
   const int n_blobs = static_cast<int>(blobs.size());
-  cost_.resize(idx(n_tracks) * idx(n_blobs));
+  predicted_.resize(idx(n_tracks));
+  predicted_box_.resize(idx(n_tracks));
   for (int i = 0; i < n_tracks; ++i) {
-    const Eigen::Vector2d p = slots_[idx(i)].image.predict_position(dt_s);
-    for (int j = 0; j < n_blobs; ++j) {
-      const double d = (to_eigen(blobs[idx(j)].centroid_px) - p).norm();
-      cost_[idx(i) * idx(n_blobs) + idx(j)] = d <= params_.gate_px ? d : kForbidden;
+    const Slot& s = slots_[idx(i)];
+    const Eigen::Vector2d p = s.image.predict_position(dt_s);
+    predicted_[idx(i)] = p;
+    predicted_box_[idx(i)] = cv::Rect2d(p.x() + s.box_offset_px.x(), p.y() + s.box_offset_px.y(), s.track.box_px.width,
+                                        s.track.box_px.height);
+  }
+  find_groups(blobs);
+  merge_fragments(blobs);
+
+  // Gated cost matrix: distance [px] from each track's predicted centroid to each
+  // measurement's. A group's blob is no measurement of the tracks inside it.
+  const int n_meas = static_cast<int>(measurements_.size());
+  cost_.resize(idx(n_tracks) * idx(n_meas));
+  for (int i = 0; i < n_tracks; ++i) {
+    for (int m = 0; m < n_meas; ++m) {
+      const Measurement& z = measurements_[idx(m)];
+      const double d = (to_eigen(z.blob.centroid_px) - predicted_[idx(i)]).norm();
+      const bool grouped = z.group && group_of_track_[idx(i)] == z.blob_index;
+      cost_[idx(i) * idx(n_meas) + idx(m)] = d <= params_.gate_px && !grouped ? d : kForbidden;
     }
   }
-  solver_.solve(cost_, n_tracks, n_blobs, track_to_blob_);
+  solver_.solve(cost_, n_tracks, n_meas, track_to_blob_);
 
   blob_used_.assign(idx(n_blobs), 0);
+  for (int m = 0; m < n_meas; ++m) {
+    if (measurements_[idx(m)].group) blob_used_[idx(measurements_[idx(m)].blob_index)] = 1;  // no births in a group
+  }
   for (int i = 0; i < n_tracks; ++i) {
     Slot& s = slots_[idx(i)];
-    const int j = track_to_blob_[idx(i)];
-    if (j >= 0) {
-      correct(s, blobs[idx(j)], j, dt_s);
-      blob_used_[idx(j)] = 1;
+    const int m = track_to_blob_[idx(i)];
+    s.track.in_group = false;
+    if (m >= 0) {
+      const Measurement& z = measurements_[idx(m)];
+      correct(s, z.blob, z.blob_index, dt_s);
+      for (const int j : z.parts) blob_used_[idx(j)] = 1;
+    } else if (const int g = group_of_track_[idx(i)]; g >= 0) {
+      const cv::Rect2d group(blobs[idx(g)].bounding_box);
+      vision::Blob part;
+      if (split_from_group(i, group, foreground, part)) {
+        correct(s, part, g, dt_s);
+        s.track.in_group = true;
+      } else {
+        hold_in_group(s, group, dt_s);
+      }
     } else {
       coast(s, dt_s);
     }

@@ -27,7 +27,14 @@ TEST(SurveillanceConfig, ProtoDefaultsAreTheCoreDefaults) {
   EXPECT_EQ(d.frame_difference_lag, d0.frame_difference_lag);
   EXPECT_EQ(d.background, d0.background);
   EXPECT_EQ(d.background_threshold, d0.background_threshold);
-  EXPECT_EQ(d.background_stable_frames, d0.background_stable_frames);
+  EXPECT_EQ(d.background_learning_rate, d0.background_learning_rate);
+  EXPECT_EQ(d.background_absorb_frames, d0.background_absorb_frames);
+  EXPECT_EQ(d.ghost_edge_ratio, d0.ghost_edge_ratio);
+  EXPECT_EQ(d.gain_compensation, d0.gain_compensation);
+  EXPECT_EQ(d.shadow_ratio_min, d0.shadow_ratio_min);
+  EXPECT_EQ(d.shadow_ratio_max, d0.shadow_ratio_max);
+  EXPECT_EQ(d.group_gap_frac, d0.group_gap_frac);
+  EXPECT_EQ(d.group_max_width_over_height, d0.group_max_width_over_height);
   EXPECT_EQ(d.max_blobs, d0.max_blobs);
   const auto &t = p.tracker, &t0 = p0.tracker;
   EXPECT_EQ(t.image_filter.alpha, t0.image_filter.alpha);
@@ -43,6 +50,12 @@ TEST(SurveillanceConfig, ProtoDefaultsAreTheCoreDefaults) {
   EXPECT_EQ(t.delete_after_misses, t0.delete_after_misses);
   EXPECT_EQ(t.suppress_fragment_births, t0.suppress_fragment_births);
   EXPECT_EQ(t.fragment_margin_px, t0.fragment_margin_px);
+  EXPECT_EQ(t.max_stamp_gap_s, t0.max_stamp_gap_s);
+  EXPECT_EQ(t.merge_inside_fraction, t0.merge_inside_fraction);
+  EXPECT_EQ(t.group_area_ratio, t0.group_area_ratio);
+  EXPECT_EQ(t.group_velocity_decay, t0.group_velocity_decay);
+  EXPECT_EQ(t.confirm_motion_hits, t0.confirm_motion_hits);
+  EXPECT_EQ(t.motion_min_fraction, t0.motion_min_fraction);
   EXPECT_TRUE(p.ground.image_points_px.empty());
   EXPECT_TRUE(p.ground.ground_points_m.empty());
   EXPECT_TRUE(p.zones.areas.empty());

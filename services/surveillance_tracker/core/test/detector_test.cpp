@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <span>
 #include <vector>
 
 #include "common/core/error.hpp"
@@ -63,12 +64,11 @@ TEST(MotionDetector, AgreesWithVisionDifferencingAtFullResolution) {
 }
 
 // Runs a still background for `still` frames, then the rectangle moving 3 px a frame. The
-// rectangle is uniform: its inside does not change from frame to frame, so it must not stay
-// longer than background_stable_frames on a pixel (8 frames here) or it becomes background.
+// rectangle is uniform: its inside does not change from frame to frame, and the selective
+// update must not learn it (frame differencing alone sees only its two edges).
 std::vector<vision::Blob> run_background(int downscale, int still, int moving) {
   DetectorParams p;
   p.downscale = downscale;
-  p.background_stable_frames = 20;
   MotionDetector d(p);
   std::vector<vision::Blob> blobs;
   for (int k = 0; k < still; ++k) d.detect(scene(-1), blobs);
@@ -95,13 +95,106 @@ TEST(MotionDetector, BackgroundGivesTheWholeSilhouetteAndItsFoot) {
 
 TEST(MotionDetector, ATargetPresentAtTheStartLeavesNoGhost) {
   DetectorParams p;
-  p.background_stable_frames = 5;
+  p.background_absorb_frames = 5;
   MotionDetector d(p);
   std::vector<vision::Blob> blobs;
   // Present from frame 0 at x = 100, then walks right 4 px a frame for 60 frames.
   for (int k = 0; k < 60; ++k) d.detect(scene(100 + 4 * k), blobs);
   ASSERT_EQ(blobs.size(), 1u);
   EXPECT_GT(blobs[0].centroid_px.x, 300.0);  // the target, nothing where it started
+}
+
+// The rectangle of scene() scaled by `gain` with the background: a light switched on.
+cv::Mat scaled(const cv::Mat& img, double gain) {
+  cv::Mat out;
+  img.convertTo(out, -1, gain);
+  return out;
+}
+
+TEST(MotionDetector, AGlobalBrightnessStepMakesNoBlobs) {
+  // Flicker and a light switched on change every pixel by up to 25 % at once: the gain is
+  // estimated on the background and nothing is foreground.
+  MotionDetector d(DetectorParams{});
+  std::vector<vision::Blob> blobs;
+  for (int k = 0; k < 10; ++k) d.detect(scene(-1), blobs);
+  for (const double g : {1.25, 0.8, 1.1, 0.95}) {
+    ASSERT_TRUE(d.detect(scaled(scene(-1), g), blobs));
+    EXPECT_TRUE(blobs.empty()) << "gain " << g;
+    EXPECT_NEAR(d.gain(), g, 0.02);
+  }
+  // ... and a target walking in under the new light is still seen whole.
+  for (int k = 0; k < 3; ++k) d.detect(scaled(scene(100 + 4 * k), 1.25), blobs);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_NEAR(blobs[0].bounding_box.height, 60, 6);
+}
+
+TEST(MotionDetector, AStillTargetStaysForegroundWhileKeptAndIsAbsorbedOtherwise) {
+  DetectorParams p;
+  p.background_absorb_frames = 10;
+  p.ghost_edge_ratio = 0.0;  // this test is about the absorption alone
+  for (const bool keep : {true, false}) {
+    MotionDetector d(p);
+    std::vector<vision::Blob> blobs;
+    for (int k = 0; k < 5; ++k) d.detect(scene(-1), blobs);
+    for (int k = 0; k < 5; ++k) d.detect(scene(100 + 4 * k), blobs);  // walks in, stops at x = 116
+    const std::vector<cv::Rect2d> boxes{cv::Rect2d(110, 190, 40, 80)};
+    for (int k = 0; k < 30; ++k) d.detect(scene(116), blobs, keep ? std::span<const cv::Rect2d>(boxes) : std::span<const cv::Rect2d>());
+    if (keep) {
+      ASSERT_EQ(blobs.size(), 1u) << "a tracked person who stops is kept";
+      EXPECT_EQ(blobs[0].moving_px, 0);
+      EXPECT_NEAR(blobs[0].bounding_box.height, 60, 6);
+    } else {
+      EXPECT_TRUE(blobs.empty()) << "a thing put down becomes background";
+    }
+  }
+}
+
+TEST(MotionDetector, AGhostIsAbsorbedAtOnceAndAStandingTargetIsNot) {
+  // Present in the first frame (the first background) at x = 100, then gone: the place
+  // where it stood differs from the background but has no outline in the frame: a ghost.
+  DetectorParams p;
+  p.background_absorb_frames = 200;  // not the absorption: the edge test alone
+  MotionDetector d(p);
+  std::vector<vision::Blob> blobs;
+  d.detect(scene(100), blobs);
+  for (int k = 0; k < 3; ++k) d.detect(scene(-1), blobs);
+  EXPECT_TRUE(blobs.empty());
+  EXPECT_GE(d.ghosts(), 1u);
+  // A target that walks in and stands has its outline in the frame: kept as foreground.
+  for (int k = 0; k < 5; ++k) d.detect(scene(300 + 4 * k), blobs);
+  for (int k = 0; k < 10; ++k) d.detect(scene(316), blobs);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_NEAR(blobs[0].bounding_box.x, 316, 4);
+}
+
+TEST(MotionDetector, PartsOfOneBodyStackedInAColumnAreOneBlob) {
+  // A head, and below a collar that matches the background the rest of the body: two
+  // components 10 px apart, one object (the gap is within group_gap_frac of the taller).
+  const auto person = [](bool present) {
+    cv::Mat img(240, 320, CV_8UC1, cv::Scalar(80));
+    if (present) {
+      cv::rectangle(img, cv::Rect(150, 60, 14, 16), cv::Scalar(200), cv::FILLED);   // head
+      cv::rectangle(img, cv::Rect(146, 86, 22, 64), cv::Scalar(200), cv::FILLED);   // coat and legs
+      cv::rectangle(img, cv::Rect(40, 100, 20, 50), cv::Scalar(200), cv::FILLED);   // someone else, apart
+    }
+    return img;
+  };
+  DetectorParams p;
+  p.downscale = 1;
+  MotionDetector d(p);
+  std::vector<vision::Blob> blobs;
+  d.detect(person(false), blobs);
+  d.detect(person(true), blobs);
+  ASSERT_EQ(blobs.size(), 2u);
+  const auto& body = blobs[0].bounding_box.x > 100 ? blobs[0] : blobs[1];
+  EXPECT_NEAR(body.bounding_box.y, 60, 3);
+  EXPECT_NEAR(body.bounding_box.y + body.bounding_box.height, 150, 3);
+  EXPECT_NEAR(body.bottom_px.y, 149, 2);  // the foot point is the legs'
+  p.group_gap_frac = 0.0;
+  MotionDetector apart(p);
+  apart.detect(person(false), blobs);
+  apart.detect(person(true), blobs);
+  EXPECT_EQ(blobs.size(), 3u) << "without grouping: head, legs, the other one";
 }
 
 TEST(MotionDetector, RejectsEmptyAndNon8BitFrames) {

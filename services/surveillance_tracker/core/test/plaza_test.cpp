@@ -77,7 +77,6 @@ SurveillanceParams plaza_params(const camera::WorldView& view) {
   // little for frame-to-frame differencing to see, and its pixels would look still and be
   // taken as background. Differencing against the frame 0.2 s back sees it move.
   p.detector.frame_difference_lag = 6;
-  p.detector.background_stable_frames = 30;  // 1 s
   // Ground points a user would survey: a grid on the plaza floor.
   for (const double x : {-6.0, 0.0, 6.0}) {
     for (const double y : {-8.0, 0.0, 10.0}) {

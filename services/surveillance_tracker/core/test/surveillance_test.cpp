@@ -27,7 +27,6 @@ Eigen::Vector2d apply(const Eigen::Matrix3d& H, const Eigen::Vector2d& p) {
 
 SurveillanceParams params_with_ground() {
   SurveillanceParams p;
-  p.detector.background_stable_frames = 5;
   for (const Eigen::Vector2d& px : {Eigen::Vector2d(50, 300), Eigen::Vector2d(600, 310), Eigen::Vector2d(580, 470),
                                    Eigen::Vector2d(40, 460), Eigen::Vector2d(320, 380)}) {
     p.ground.image_points_px.push_back(px);

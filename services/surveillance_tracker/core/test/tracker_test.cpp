@@ -12,9 +12,11 @@ namespace {
 
 constexpr int64_t kPeriodNs = 100'000'000;  // 10 Hz
 
+// A moving object's blob (its pixels changed since the frame before: Blob::moving_px).
 vision::Blob blob(double cx, double cy, int w = 10, int h = 30) {
   vision::Blob b;
   b.area_px = w * h;
+  b.moving_px = b.area_px / 4;
   b.centroid_px = {cx, cy};
   b.bounding_box = {static_cast<int>(cx) - w / 2, static_cast<int>(cy) - h / 2, w, h};
   b.bottom_px = {cx, cy + h / 2.0};
@@ -141,6 +143,60 @@ TEST(Tracker, FragmentInsideAConfirmedTargetStartsNoTrack) {
   // The target splits: its body is matched, a small part (its head) is left over inside its box.
   const auto& t = h.step({blob(100, 105, 20, 50), blob(101, 84, 6, 6)});
   EXPECT_EQ(t.size(), 1u);
+}
+
+TEST(Tracker, FragmentsInsideAConfirmedTargetAreOneMeasurement) {
+  Harness h;
+  for (int k = 0; k < 4; ++k) h.step({blob(100, 100, 20, 60)});
+  // The coat matches the scene: only the head and the legs are seen, apart.
+  const auto& t = h.step({blob(100, 80, 12, 16), blob(100, 118, 18, 24)});
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].misses, 0u);
+  EXPECT_NEAR(t[0].box_px.y, 72, 1.0);       // the head's top ...
+  EXPECT_NEAR(t[0].box_px.height, 58, 1.0);  // ... to the legs' bottom: the whole person
+  EXPECT_NEAR(t[0].bottom_px.y(), 130, 1.0);
+}
+
+TEST(Tracker, AStillBlobIsNeverConfirmed) {
+  // The background where someone stood (a ghost) or a thing put down: its pixels do not
+  // change, and it makes no confirmed track however long it stays.
+  Harness h;
+  vision::Blob ghost = blob(100, 100, 20, 60);
+  ghost.moving_px = 0;
+  for (int k = 0; k < 20; ++k) {
+    const auto& t = h.step({ghost});
+    ASSERT_EQ(t.size(), 1u);
+    EXPECT_EQ(t[0].state, TrackState::kTentative) << "frame " << k;
+  }
+  EXPECT_EQ(h.counters.tracks_confirmed, 0u);
+}
+
+TEST(Tracker, TwoPeopleInOneBlobKeepTheirIdsThroughTheMeeting) {
+  // Two confirmed walkers approach at 4 px a frame (at x = 88 and 172 after 8 frames), are
+  // seen as one blob over both for 6 frames (no foreground mask: each is predicted inside
+  // it), and part again, 20 px apart, still facing each other.
+  Harness h;
+  for (int k = 0; k < 8; ++k) h.step({blob(60 + 4.0 * k, 100, 12, 36), blob(200 - 4.0 * k, 100, 12, 36)});
+  ASSERT_EQ(h.tracks.size(), 2u);
+  const uint64_t left = h.tracks[0].id, right = h.tracks[1].id;
+  for (int k = 0; k < 6; ++k) {
+    const auto& t = h.step({blob(130, 100, 100, 40)});
+    ASSERT_EQ(t.size(), 2u) << "frame " << k << ": the group made no track and lost none";
+    for (const auto& tr : t) {
+      EXPECT_EQ(tr.state, TrackState::kConfirmed);
+      EXPECT_TRUE(tr.in_group);
+      EXPECT_EQ(tr.misses, 0u);
+    }
+  }
+  const auto& t = h.step({blob(120, 100, 12, 36), blob(140, 100, 12, 36)});
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].id, left);
+  EXPECT_EQ(t[1].id, right);
+  EXPECT_EQ(t[0].misses, 0u);
+  EXPECT_EQ(t[1].misses, 0u);
+  EXPECT_LT(t[0].centroid_px.x(), t[1].centroid_px.x());  // each took its own, not swapped
+  EXPECT_FALSE(t[0].in_group);
+  EXPECT_EQ(h.counters.tracks_created, 2u);
 }
 
 TEST(Tracker, NonIncreasingStampIsCountedAndPredictsNothing) {
