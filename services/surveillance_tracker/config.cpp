@@ -50,6 +50,7 @@ SurveillanceParams params_of(const config::SurveillanceTrackerConfig& cfg) {
   p.tracker.group_velocity_decay = t.group_velocity_decay();
   p.tracker.confirm_motion_hits = static_cast<int>(t.confirm_motion_hits());
   p.tracker.motion_min_fraction = t.motion_min_fraction();
+  p.tracker.appearance_weight = t.appearance_weight();
 
   for (const auto& g : cfg.ground_points()) {
     p.ground.image_points_px.emplace_back(g.image_x_px(), g.image_y_px());

@@ -48,6 +48,8 @@ class MotionDetector {
   /// Forgets all past frames and the background.
   void reset();
 
+  /// The last frame, grey, low-passed, at the working resolution (CV_8UC1; empty before one).
+  [[nodiscard]] const cv::Mat& current() const { return head_ >= 0 ? history_[static_cast<std::size_t>(head_)] : mask_; }
   /// Binary motion mask of the last frame at the working resolution (CV_8UC1, 0/255).
   [[nodiscard]] const cv::Mat& mask() const { return mask_; }
   /// Background after the last frame (CV_16UC1, working resolution, grey level x 256, before

@@ -127,6 +127,11 @@ struct TrackerParams {
   /// (Blob::moving_px >= motion_min_fraction of its area): the background where someone stood
   /// (a ghost) or a thing put down does not move, and makes no track. 0 = off.
   int confirm_motion_hits = 2;
+  /// Appearance in the assignment cost (issue 23: identity through crossings): distance +
+  /// appearance_weight · gate_px · (1 − Bhattacharyya coefficient) of the grey-level
+  /// histograms (16 bins) of the track's foreground pixels (a running mean) and of the
+  /// blob's. The gate stays on distance alone. 0 = off. In [0, 10].
+  double appearance_weight = 1.0;
   double motion_min_fraction = 0.05;
   /// [s] dt beyond this is a gap, not motion: the filters predict nothing across it (a track
   /// would otherwise be carried off by velocity x an hour when the wall clock steps ahead).

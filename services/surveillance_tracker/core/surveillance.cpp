@@ -51,7 +51,7 @@ const FrameResult& SurveillanceTracker::step(const cv::Mat& bgr_or_grey, int64_t
   if (previous_size != cv::Size() && previous_size != bgr_or_grey.size()) ++counters_.size_changes;
   result_.frame_ok = true;
   tracker_->update(result_.blobs, stamp_ns, result_.tracks, counters_,
-                   {&detector_.mask(), static_cast<double>(params_.detector.downscale)});
+                   {&detector_.mask(), static_cast<double>(params_.detector.downscale), &detector_.current()});
   zones_.update(result_.tracks, stamp_ns, result_.events);
   return result_;
 }

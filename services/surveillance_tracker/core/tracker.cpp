@@ -249,6 +249,47 @@ void MultiTargetTracker::hold_in_group(Slot& s, const cv::Rect2d& group, double 
   update_ground(s, dt_s, false);
 }
 
+// Grey-level histogram of the foreground pixels under `box` (input px), normalised to sum 1.
+// False without a mask and image, or with fewer than 8 such pixels.
+bool MultiTargetTracker::histogram(const cv::Rect2d& box, const Foreground& fg, Appearance& out) {
+  out.fill(0.0F);
+  if (fg.mask == nullptr || fg.grey == nullptr || fg.mask->size() != fg.grey->size()) return false;
+  const double s = fg.scale;
+  const cv::Rect w = cv::Rect(cv::Point(static_cast<int>(std::floor(box.x / s)), static_cast<int>(std::floor(box.y / s))),
+                              cv::Point(static_cast<int>(std::ceil((box.x + box.width) / s)),
+                                        static_cast<int>(std::ceil((box.y + box.height) / s)))) &
+                     cv::Rect({0, 0}, fg.mask->size());
+  int n = 0;
+  for (int y = w.y; y < w.y + w.height; ++y) {
+    const uint8_t* m = fg.mask->ptr<uint8_t>(y);
+    const uint8_t* g = fg.grey->ptr<uint8_t>(y);
+    for (int x = w.x; x < w.x + w.width; ++x) {
+      if (!m[x]) continue;
+      out[g[x] * kAppearanceBins / 256] += 1.0F;
+      ++n;
+    }
+  }
+  if (n < 8) return false;
+  for (float& v : out) v /= static_cast<float>(n);
+  return true;
+}
+
+double MultiTargetTracker::bhattacharyya(const Appearance& a, const Appearance& b) {
+  double bc = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) bc += std::sqrt(static_cast<double>(a[k]) * static_cast<double>(b[k]));
+  return std::min(1.0, bc);
+}
+
+// A running mean (one tenth per frame): a person's look changes slowly (light, pose).
+void MultiTargetTracker::learn_appearance(Slot& s, const Appearance& a) {
+  if (!s.has_appearance) {
+    s.appearance = a;
+    s.has_appearance = true;
+    return;
+  }
+  for (std::size_t k = 0; k < a.size(); ++k) s.appearance[k] += 0.1F * (a[k] - s.appearance[k]);
+}
+
 void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t stamp_ns, std::vector<Track>& tracks,
                                 Counters& counters, const Foreground& foreground) {
   double dt_s = 0.0;
@@ -281,6 +322,11 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
   }
   find_groups(blobs);
   merge_fragments(blobs);
+  if (params_.appearance_weight > 0.0) {
+    for (Measurement& z : measurements_) {
+      if (!z.group) z.has_appearance = histogram(cv::Rect2d(z.blob.bounding_box), foreground, z.appearance);
+    }
+  }
 
   // Gated cost matrix: distance [px] from each track's predicted centroid to each
   // measurement's. A group's blob is no measurement of the tracks inside it.
@@ -289,9 +335,18 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
   for (int i = 0; i < n_tracks; ++i) {
     for (int m = 0; m < n_meas; ++m) {
       const Measurement& z = measurements_[idx(m)];
-      const double d = (to_eigen(z.blob.centroid_px) - predicted_[idx(i)]).norm();
+      double d = (to_eigen(z.blob.centroid_px) - predicted_[idx(i)]).norm();
+      if (d > params_.gate_px) {
+        cost_[idx(i) * idx(n_meas) + idx(m)] = kForbidden;
+        continue;
+      }
+      // Appearance: who is who when two people part or cross (grey-level histograms).
+      const Slot& sl = slots_[idx(i)];
+      if (params_.appearance_weight > 0.0 && sl.has_appearance && z.has_appearance) {
+        d += params_.appearance_weight * params_.gate_px * (1.0 - bhattacharyya(sl.appearance, z.appearance));
+      }
       const bool grouped = z.group && group_of_track_[idx(i)] == z.blob_index;
-      cost_[idx(i) * idx(n_meas) + idx(m)] = d <= params_.gate_px && !grouped ? d : kForbidden;
+      cost_[idx(i) * idx(n_meas) + idx(m)] = grouped ? kForbidden : d;
     }
   }
   solver_.solve(cost_, n_tracks, n_meas, track_to_blob_);
@@ -307,6 +362,9 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
     if (m >= 0) {
       const Measurement& z = measurements_[idx(m)];
       correct(s, z.blob, z.blob_index, dt_s);
+      if (z.has_appearance) {
+        learn_appearance(s, z.appearance);
+      }
       for (const int j : z.parts) blob_used_[idx(j)] = 1;
     } else if (const int g = group_of_track_[idx(i)]; g >= 0) {
       const cv::Rect2d group(blobs[idx(g)].bounding_box);
@@ -341,6 +399,10 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
            estimation::AlphaBetaFilter(params_.ground_filter), {}, {}};
     s.track.id = next_id_++;
     correct(s, blobs[idx(j)], j, 0.0);
+    if (params_.appearance_weight > 0.0) {
+      Appearance a{};
+      if (histogram(cv::Rect2d(blobs[idx(j)].bounding_box), foreground, a)) learn_appearance(s, a);
+    }
     advance_state(s, counters);  // confirm_hits == 1 confirms at birth
     slots_.push_back(std::move(s));
     ++counters.tracks_created;

@@ -15,6 +15,7 @@
 // Ids are monotonic from 1 and never reused. Each track also carries a second α-β filter on
 // its ground position (the blob's foot point through the homography) for ground velocity.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -31,9 +32,12 @@ namespace argus::surveillance {
 
 /// The detector's foreground mask the blobs come from (CV_8UC1, non-zero = foreground), and
 /// the input pixels per mask pixel: what splits an occlusion group among its tracks.
+/// `grey`: the frame the mask was made from, at the mask's size (CV_8UC1): the tracks'
+/// appearance (grey-level histograms of their foreground pixels).
 struct Foreground {
   const cv::Mat* mask = nullptr;
   double scale = 1.0;
+  const cv::Mat* grey = nullptr;
 };
 
 class MultiTargetTracker {
@@ -48,12 +52,16 @@ class MultiTargetTracker {
               Counters& counters, const Foreground& foreground = {});
 
  private:
+  static constexpr int kAppearanceBins = 16;
+  using Appearance = std::array<float, kAppearanceBins>;
   struct Slot {
     Track track;
     estimation::AlphaBetaFilter image;
     estimation::AlphaBetaFilter ground;
     Eigen::Vector2d bottom_offset_px = Eigen::Vector2d::Zero();  // bottom − centroid of the last blob
     Eigen::Vector2d box_offset_px = Eigen::Vector2d::Zero();     // box corner − centroid
+    Appearance appearance{};
+    bool has_appearance = false;
   };
   // What the assignment sees: a blob, or a confirmed track's fragments joined, or a group.
   struct Measurement {
@@ -61,6 +69,8 @@ class MultiTargetTracker {
     int blob_index = -1;     // the first part's index in the frame's blobs
     std::vector<int> parts;  // indices of the blobs it is made of
     bool group = false;
+    Appearance appearance{};
+    bool has_appearance = false;
   };
   void correct(Slot& s, const vision::Blob& blob, int blob_index, double dt_s);
   void coast(Slot& s, double dt_s);
@@ -68,6 +78,9 @@ class MultiTargetTracker {
   void advance_state(Slot& s, Counters& counters) const;
   [[nodiscard]] bool is_fragment(const vision::Blob& blob) const;
   static bool in_box(const Eigen::Vector2d& p, const cv::Rect2d& b);
+  static bool histogram(const cv::Rect2d& box, const Foreground& fg, Appearance& out);
+  static double bhattacharyya(const Appearance& a, const Appearance& b);
+  static void learn_appearance(Slot& s, const Appearance& a);
   void find_groups(std::span<const vision::Blob> blobs);
   void merge_fragments(std::span<const vision::Blob> blobs);
   [[nodiscard]] bool split_from_group(int i, const cv::Rect2d& group, const Foreground& fg, vision::Blob& part) const;

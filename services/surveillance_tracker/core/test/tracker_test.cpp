@@ -2,6 +2,8 @@
 // given directly (no images).
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include <vector>
 
 #include "common/core/error.hpp"
@@ -197,6 +199,39 @@ TEST(Tracker, TwoPeopleInOneBlobKeepTheirIdsThroughTheMeeting) {
   EXPECT_LT(t[0].centroid_px.x(), t[1].centroid_px.x());  // each took its own, not swapped
   EXPECT_FALSE(t[0].in_group);
   EXPECT_EQ(h.counters.tracks_created, 2u);
+}
+
+TEST(Tracker, AppearanceTellsWhoIsWhoWhenPositionCannot) {
+  // A bright and a dark person stand at x = 100 and x = 130 (confirmed). Next frame, the
+  // blobs are at 112 (dark) and 118 (bright): by position alone the bright track would take
+  // the dark blob (12 + 12 px against 18 + 18); the grey-level histograms say otherwise.
+  cv::Mat grey(240, 320, CV_8UC1, cv::Scalar(120)), mask(240, 320, CV_8UC1, cv::Scalar(0));
+  const auto draw = [&](int bright_x, int dark_x) {
+    grey = cv::Scalar(120);
+    mask = cv::Scalar(0);
+    grey(cv::Rect(bright_x - 6, 85, 12, 30)) = cv::Scalar(220);
+    grey(cv::Rect(dark_x - 6, 85, 12, 30)) = cv::Scalar(30);
+    mask(cv::Rect(bright_x - 6, 85, 12, 30)) = cv::Scalar(255);
+    mask(cv::Rect(dark_x - 6, 85, 12, 30)) = cv::Scalar(255);
+  };
+  for (const double weight : {0.0, 1.0}) {
+    TrackerParams p = test_params();
+    p.appearance_weight = weight;
+    p.merge_inside_fraction = 0.0;
+    Harness h(p);
+    for (int k = 0; k < 4; ++k) {
+      draw(100, 130);
+      h.tracker.update(std::vector<vision::Blob>{blob(100, 100, 12, 30), blob(130, 100, 12, 30)}, h.stamp, h.tracks,
+                       h.counters, {&mask, 1.0, &grey});
+      h.stamp += kPeriodNs;
+    }
+    ASSERT_EQ(h.tracks.size(), 2u);
+    draw(118, 112);
+    h.tracker.update(std::vector<vision::Blob>{blob(112, 100, 12, 30), blob(118, 100, 12, 30)}, h.stamp, h.tracks,
+                     h.counters, {&mask, 1.0, &grey});
+    ASSERT_EQ(h.tracks.size(), 2u);
+    EXPECT_EQ(h.tracks[0].blob_index, weight > 0 ? 1 : 0) << "the bright track (id 1) with weight " << weight;
+  }
 }
 
 TEST(Tracker, NonIncreasingStampIsCountedAndPredictsNothing) {
