@@ -28,8 +28,10 @@ struct Blob {
   cv::Point2d centroid_px;      ///< mean of its pixel positions (x right, y down)
   cv::Rect bounding_box;        ///< [px]
   cv::Point2d bottom_px;        ///< mean x of its lowest row, and that row (the foot point)
-  /// Pixels of the component that changed since the frame before (a detector that subtracts
-  /// a background sets it: it tells a moving object from a still one). 0 where not computed.
+  /// Pixels of the component that changed against an earlier frame (the surveillance
+  /// detector's frame_difference_lag back): it tells a moving object from a still one. Not
+  /// computed by find_blobs (0): the surveillance tracker confirms no track on such blobs
+  /// unless its confirm_motion_hits is 0.
   int moving_px = 0;
 };
 

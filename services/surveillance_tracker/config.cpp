@@ -51,6 +51,7 @@ SurveillanceParams params_of(const config::SurveillanceTrackerConfig& cfg) {
   p.tracker.confirm_motion_hits = static_cast<int>(t.confirm_motion_hits());
   p.tracker.motion_min_fraction = t.motion_min_fraction();
   p.tracker.appearance_weight = t.appearance_weight();
+  p.tracker.keep_still_frames = static_cast<int>(t.keep_still_frames());
 
   for (const auto& g : cfg.ground_points()) {
     p.ground.image_points_px.emplace_back(g.image_x_px(), g.image_y_px());
@@ -112,7 +113,7 @@ void check_config(const config::SurveillanceTrackerConfig& cfg, const config::Lo
   try {
     validate(params_of(cfg));
   } catch (const Error& e) {
-    loaded.check(false, "detector", e.what());
+    loaded.check(false, "surveillance params", e.what());
   }
 }
 

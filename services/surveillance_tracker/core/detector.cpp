@@ -15,8 +15,9 @@ namespace {
 
 std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
-// Grey-level threshold as an integer: for an integer difference d, d > t <=> d > floor(t).
-int int_threshold(double t) { return static_cast<int>(std::floor(t)); }
+// Grey-level threshold in 8.8 fixed point, for differences in 8.8 (the gain makes them
+// fractional).
+int threshold8(double t) { return static_cast<int>(std::lround(t * 256.0)); }
 
 }  // namespace
 
@@ -88,8 +89,10 @@ void MotionDetector::to_working_grey(const cv::Mat& frame) {
 // previous frame (every second row and column is enough), so that a flicker or a light
 // switched on moves the expectation, not the foreground. Too few such pixels: 1.
 void MotionDetector::estimate_gain() {
-  gain_ = 1.0;
-  if (!params_.gain_compensation) return;
+  if (!params_.gain_compensation) {
+    gain_ = 1.0;
+    return;
+  }
   const cv::Mat& current = history_[idx(head_)];
   uint64_t sum_c = 0, sum_b = 0, n = 0;
   for (int y = 0; y < working_size_.height; y += 2) {
@@ -104,7 +107,10 @@ void MotionDetector::estimate_gain() {
     }
   }
   const uint64_t sampled = static_cast<uint64_t>((working_size_.height + 1) / 2) * static_cast<uint64_t>((working_size_.width + 1) / 2);
-  if (n * 10 < sampled || sum_b == 0) return;  // less than a tenth of the view is background
+  // Less than a tenth of the view is background (a crowd): the last estimate holds (after a
+  // lasting light change the gain stays away from 1, and falling back to 1 would turn the
+  // whole view into foreground).
+  if (n * 10 < sampled || sum_b == 0) return;
   gain_ = std::clamp(256.0 * static_cast<double>(sum_c) / static_cast<double>(sum_b), 0.5, 2.0);
 }
 
@@ -112,8 +118,11 @@ void MotionDetector::draw_keep(std::span<const cv::Rect2d> keep) {
   keep_ = cv::Scalar(0);
   const double s = params_.downscale;
   const cv::Rect image({0, 0}, working_size_);
-  for (const cv::Rect2d& r : keep) {
-    if (!(r.width > 0 && r.height > 0) || !std::isfinite(r.x + r.y + r.width + r.height)) continue;
+  const cv::Rect2d input(0, 0, input_size_.width, input_size_.height);
+  for (const cv::Rect2d& box : keep) {
+    if (!(box.width > 0 && box.height > 0) || !std::isfinite(box.x + box.y + box.width + box.height)) continue;
+    const cv::Rect2d r = box & input;  // a coasting track's box may be anywhere: clip before the casts
+    if (r.empty()) continue;
     const cv::Rect w(cv::Point(static_cast<int>(std::floor(r.x / s)), static_cast<int>(std::floor(r.y / s))),
                      cv::Point(static_cast<int>(std::ceil((r.x + r.width) / s)),
                                static_cast<int>(std::ceil((r.y + r.height) / s))));
@@ -128,8 +137,8 @@ void MotionDetector::draw_keep(std::span<const cv::Rect2d> keep) {
 // the rest of the foreground (the selective update).
 void MotionDetector::fuse_masks(const cv::Mat& previous) {
   const cv::Mat& current = history_[idx(head_)];
-  const int t_ff = int_threshold(params_.differencing.threshold);
-  const int t_bg = int_threshold(params_.background_threshold);
+  const int t_ff8 = threshold8(params_.differencing.threshold);
+  const int t_bg8 = threshold8(params_.background_threshold);
   const int n_absorb = params_.background_absorb_frames;
   const bool use_bg = params_.background;
   // Fixed point: gain in 8.8, its inverse in 16.16, learning rate and shadow ratios in 0.16.
@@ -153,7 +162,7 @@ void MotionDetector::fuse_masks(const cv::Mat& previous) {
     uint8_t* out = mask_.ptr<uint8_t>(y);
     for (int x = 0; x < w; ++x) {
       const int cx = c[x];
-      const bool moving = std::abs((cx << 8) - p[x] * step8) > (t_ff << 8);
+      const bool moving = std::abs((cx << 8) - p[x] * step8) > t_ff8;
       mv[x] = moving ? 0xFF : 0;
       if (!use_bg) {
         out[x] = mv[x];
@@ -162,7 +171,7 @@ void MotionDetector::fuse_masks(const cv::Mat& previous) {
       const int b = bg[x];                      // 8.8, gain-normalised
       const int expect8 = (b * g8) >> 8;        // 8.8, this frame's gain
       const int d8 = (cx << 8) - expect8;
-      bool fg = std::abs(d8) > (t_bg << 8);
+      bool fg = std::abs(d8) > t_bg8;
       if (fg && shadows && d8 < 0) {
         // ratio = c / expected, in 0.16: c·2^24 / expect8 (expect8 > 0 since d8 < 0 <= c)
         const int64_t ratio16 = (static_cast<int64_t>(cx) << 24) / expect8;
@@ -171,7 +180,8 @@ void MotionDetector::fuse_masks(const cv::Mat& previous) {
       out[x] = fg ? 0xFF : 0;
       const int c_norm = (cx * inv_g16) >> 8;   // 8.8, gain removed
       if (!fg) {
-        bg[x] = static_cast<uint16_t>(std::clamp(b + (((c_norm - b) * rate16) >> 16), 0, 65535));
+        const int64_t step = (static_cast<int64_t>(c_norm - b) * rate16) >> 16;  // can exceed int
+        bg[x] = static_cast<uint16_t>(std::clamp<int64_t>(b + step, 0, 65535));
         st[x] = 0;
       } else if (keep[x] || moving) {
         st[x] = 0;
@@ -232,6 +242,10 @@ void MotionDetector::extract_blobs(std::vector<vision::Blob>& blobs) {
         ++count;
       }
     }
+    // Also inside the kept boxes: the place a tracked person has just left is in their box
+    // (skipping the test there kept such ghosts, and tracks on them: MOTA 0.50 -> 0.29 on the
+    // tuned sets). The price: a tracked person who stands still before a background with
+    // more edges than their own outline is taken for a ghost.
     if (params_.ghost_edge_ratio > 0.0 && moving_count_[idx(k)] * 50 < area &&
         is_ghost(k, cv::Rect(left, top, width, height))) {
       absorb(k, cv::Rect(left, top, width, height));

@@ -36,8 +36,9 @@ class MotionDetector {
   /// Detects the moving blobs of `frame` (CV_8UC1 grey, CV_8UC3 BGR or CV_8UC4 BGRA) against
   /// the previous frames. The first frame (and the first after a size change, which restarts
   /// the detector) gives no blobs and is the first background. `keep` [input px]: boxes whose
-  /// still foreground must not be absorbed into the background (the tracker's people who
-  /// stopped). Returns false and changes nothing for an empty frame or another type.
+  /// still foreground must not be absorbed into the background after
+  /// background_absorb_frames (the tracker's people who stopped); the ghost test
+  /// (DetectorParams::ghost_edge_ratio) applies inside them too. Returns false and changes nothing for an empty frame or another type.
   bool detect(const cv::Mat& frame, std::vector<vision::Blob>& blobs, std::span<const cv::Rect2d> keep = {});
 
   /// Still components found to be ghosts and absorbed into the background, since the start.
@@ -48,7 +49,8 @@ class MotionDetector {
   /// Forgets all past frames and the background.
   void reset();
 
-  /// The last frame, grey, low-passed, at the working resolution (CV_8UC1; empty before one).
+  /// The last frame, grey, low-passed, at the working resolution (CV_8UC1; before the first
+  /// frame and after reset(), the mask instead: check frame sizes before use).
   [[nodiscard]] const cv::Mat& current() const { return head_ >= 0 ? history_[static_cast<std::size_t>(head_)] : mask_; }
   /// Binary motion mask of the last frame at the working resolution (CV_8UC1, 0/255).
   [[nodiscard]] const cv::Mat& mask() const { return mask_; }
@@ -83,8 +85,8 @@ class MotionDetector {
   cv::Mat keep_;            // CV_8UC1: 0xFF inside the boxes to keep
   cv::Mat moving_;          // CV_8UC1: 0xFF where the frame changed (frame differencing)
   double gain_ = 1.0;
-  double previous_gain_ = 1.0;
-  uint64_t ghosts_ = 0;  // of the frame `lag` back
+  double previous_gain_ = 1.0;  // of the frame `lag` back
+  uint64_t ghosts_ = 0;
   std::vector<double> gains_;   // ring beside history_
   cv::Mat mask_, morph_tmp_;
   cv::Mat open_kernel_, close_kernel_;

@@ -78,6 +78,7 @@ void validate(const TrackerParams& t) {
           "must be in [0, 1]");
   require(t.confirm_motion_hits >= 0 && t.confirm_motion_hits <= 1000, "tracker.confirm_motion_hits",
           "must be in [0, 1000]");
+  require(t.keep_still_frames >= 1, "tracker.keep_still_frames", "must be >= 1");
   require(t.appearance_weight >= 0.0 && t.appearance_weight <= 10.0, "tracker.appearance_weight", "must be in [0, 10]");
   require(t.motion_min_fraction >= 0.0 && t.motion_min_fraction <= 1.0, "tracker.motion_min_fraction",
           "must be in [0, 1]");

@@ -30,7 +30,8 @@ struct DetectorParams {
   /// make the 500 frames/s target of the issue). Outputs are in INPUT pixels.
   int downscale = 2;
   /// Frame-to-frame differencing (seed 001 §2.1) against the frame `frame_difference_lag`
-  /// frames back. 1 = the previous frame (the seed's). Choose the lag so that a target moves
+  /// frames back: the mask when `background` is off; with it on, only which pixels changed
+  /// (Blob::moving_px), and `frame_differencing` does not matter. 1 = the previous frame (the seed's). Choose the lag so that a target moves
   /// a few working pixels in it: at 30 Hz a distant walker moves a fraction of a pixel per
   /// frame and would look still (the plaza test uses 6 at 30 Hz; vtest at 10 Hz needs 1).
   bool frame_differencing = true;
@@ -127,6 +128,10 @@ struct TrackerParams {
   /// (Blob::moving_px >= motion_min_fraction of its area): the background where someone stood
   /// (a ghost) or a thing put down does not move, and makes no track. 0 = off.
   int confirm_motion_hits = 2;
+  /// [frames] A confirmed track's box keeps its still pixels out of the background (a person
+  /// who stops) until its blobs have not changed for this many frames in a row (15 s at
+  /// 10 Hz: then it is a thing left there, absorbed, and the track ends). >= 1.
+  int keep_still_frames = 150;
   /// Appearance in the assignment cost (issue 23: identity through crossings): distance +
   /// appearance_weight · gate_px · (1 − Bhattacharyya coefficient) of the grey-level
   /// histograms (16 bins) of the track's foreground pixels (a running mean) and of the

@@ -36,10 +36,14 @@ const FrameResult& SurveillanceTracker::step(const cv::Mat& bgr_or_grey, int64_t
   const cv::Size previous_size = detector_.input_size();
   // People the tracker follows are kept in the foreground when they stop (the detector
   // would absorb a still region after background_absorb_frames): the boxes of the confirmed
-  // tracks that have moved, from the previous frame, grown by a tenth.
+  // tracks that have moved and have not stood for keep_still_frames, from the previous frame,
+  // grown by a tenth (a track on a region that never moves again would keep it for ever).
   keep_.clear();
   for (const Track& t : result_.tracks) {
-    if (t.state != TrackState::kConfirmed || t.moving_hits == 0) continue;
+    if (t.state != TrackState::kConfirmed || t.moving_hits == 0 ||
+        t.still_hits >= static_cast<uint32_t>(params_.tracker.keep_still_frames)) {
+      continue;
+    }
     const double mx = 0.1 * t.box_px.width, my = 0.1 * t.box_px.height;
     keep_.emplace_back(t.box_px.x - mx, t.box_px.y - my, t.box_px.width + 2 * mx, t.box_px.height + 2 * my);
   }

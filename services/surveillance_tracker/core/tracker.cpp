@@ -64,7 +64,12 @@ void MultiTargetTracker::correct(Slot& s, const vision::Blob& blob, int blob_ind
   ++t.hits;
   t.misses = 0;
   t.blob_index = blob_index;
-  if (blob.area_px > 0 && blob.moving_px >= params_.motion_min_fraction * blob.area_px) ++t.moving_hits;
+  if (blob.area_px > 0 && blob.moving_px >= params_.motion_min_fraction * blob.area_px) {
+    ++t.moving_hits;
+    t.still_hits = 0;
+  } else {
+    ++t.still_hits;
+  }
   update_ground(s, dt_s, true);
 }
 
@@ -109,10 +114,6 @@ bool MultiTargetTracker::is_fragment(const vision::Blob& blob) const {
     if (x >= b.x - m && x <= b.x + b.width + m && y >= b.y - m && y <= b.y + b.height + m) return true;
   }
   return false;
-}
-
-bool MultiTargetTracker::in_box(const Eigen::Vector2d& p, const cv::Rect2d& b) {
-  return p.x() >= b.x && p.x() <= b.x + b.width && p.y() >= b.y && p.y() <= b.y + b.height;
 }
 
 // Occlusion groups (TrackerParams::group_area_ratio): blobs over at least half of the
@@ -168,7 +169,7 @@ bool MultiTargetTracker::split_from_group(int i, const cv::Rect2d& group, const 
         ++count;
       }
     }
-    if (count * s * s < 0.1 * box.area()) return false;
+    if (count == 0 || count * s * s < 0.1 * box.area()) return false;
     const double cx = (sx / count + 0.5) * s - 0.5, cy = (sy / count + 0.5) * s - 0.5;
     box.x = cx - 0.5 * box.width;
     box.y = cy - 0.5 * box.height;
@@ -216,8 +217,9 @@ void MultiTargetTracker::merge_fragments(std::span<const vision::Blob> blobs) {
     const int owner = claim_[j];
     if (owner >= 0 && first_of_track[idx(owner)] >= 0) {
       Measurement& z = measurements_[idx(first_of_track[idx(owner)])];
-      // Not beyond a quarter more than the track's box: fragments of the person, not a
-      // neighbour's, and no box that grows on itself frame after frame.
+      // Not beyond a quarter more than the track's predicted box: fragments of the person,
+      // not a neighbour's (the box can still grow by a quarter a frame, as a person walking
+      // in from the border does).
       const cv::Rect2d u = cv::Rect2d(z.blob.bounding_box | blobs[j].bounding_box);
       if (u.area() <= 1.25 * predicted_box_[idx(owner)].area()) {
         fold_blob(z.blob, blobs[j]);
@@ -345,7 +347,10 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
       if (params_.appearance_weight > 0.0 && sl.has_appearance && z.has_appearance) {
         d += params_.appearance_weight * params_.gate_px * (1.0 - bhattacharyya(sl.appearance, z.appearance));
       }
-      const bool grouped = z.group && group_of_track_[idx(i)] == z.blob_index;
+      // A group's blob is nobody's measurement: not its members', and not a track beside it
+      // (which would take the group's box and break the group up the next frame).
+      const bool grouped = z.group && (group_of_track_[idx(i)] == z.blob_index ||
+                                       (predicted_box_[idx(i)] & cv::Rect2d(z.blob.bounding_box)).area() > 0.0);
       cost_[idx(i) * idx(n_meas) + idx(m)] = grouped ? kForbidden : d;
     }
   }
@@ -403,7 +408,7 @@ void MultiTargetTracker::update(std::span<const vision::Blob> blobs, int64_t sta
       Appearance a{};
       if (histogram(cv::Rect2d(blobs[idx(j)].bounding_box), foreground, a)) learn_appearance(s, a);
     }
-    advance_state(s, counters);  // confirm_hits == 1 confirms at birth
+    advance_state(s, counters);  // confirm_hits == 1 (and confirm_motion_hits <= 1) confirms at birth
     slots_.push_back(std::move(s));
     ++counters.tracks_created;
   }

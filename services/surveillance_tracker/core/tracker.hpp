@@ -77,7 +77,6 @@ class MultiTargetTracker {
   void update_ground(Slot& s, double dt_s, bool measured);
   void advance_state(Slot& s, Counters& counters) const;
   [[nodiscard]] bool is_fragment(const vision::Blob& blob) const;
-  static bool in_box(const Eigen::Vector2d& p, const cv::Rect2d& b);
   static bool histogram(const cv::Rect2d& box, const Foreground& fg, Appearance& out);
   static double bhattacharyya(const Appearance& a, const Appearance& b);
   static void learn_appearance(Slot& s, const Appearance& a);

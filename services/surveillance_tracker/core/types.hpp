@@ -36,6 +36,7 @@ struct Track {
   uint32_t age_frames = 0;   ///< frames since birth (0 on the birth frame)
   int32_t blob_index = -1;   ///< index into FrameResult::blobs of this frame's blob, -1: none
   uint32_t moving_hits = 0;  ///< hits on a blob whose pixels changed (not a ghost)
+  uint32_t still_hits = 0;   ///< consecutive hits on blobs whose pixels did not change
   bool in_group = false;     ///< predicted inside an occlusion group's blob this frame
 };
 

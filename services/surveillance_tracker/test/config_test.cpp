@@ -57,6 +57,7 @@ TEST(SurveillanceConfig, ProtoDefaultsAreTheCoreDefaults) {
   EXPECT_EQ(t.confirm_motion_hits, t0.confirm_motion_hits);
   EXPECT_EQ(t.motion_min_fraction, t0.motion_min_fraction);
   EXPECT_EQ(t.appearance_weight, t0.appearance_weight);
+  EXPECT_EQ(t.keep_still_frames, t0.keep_still_frames);
   EXPECT_TRUE(p.ground.image_points_px.empty());
   EXPECT_TRUE(p.ground.ground_points_m.empty());
   EXPECT_TRUE(p.zones.areas.empty());
