@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -89,6 +90,19 @@ std::vector<Blob> find_blobs(const cv::Mat& mask, int min_area_px) {
 
 std::vector<Blob> detect_moving_blobs(const cv::Mat& frame_a, const cv::Mat& frame_b, const DifferencingParams& params) {
   return find_blobs(motion_mask(frame_a, frame_b, params), params.min_area_px);
+}
+
+void fold_into(Blob& a, const Blob& b) {
+  const double wa = a.area_px, wb = b.area_px, sum = std::max(1.0, wa + wb);
+  a.centroid_px = (a.centroid_px * wa + b.centroid_px * wb) / sum;
+  if (b.bottom_px.y > a.bottom_px.y + 0.5) {
+    a.bottom_px = b.bottom_px;
+  } else if (std::abs(b.bottom_px.y - a.bottom_px.y) <= 0.5) {
+    a.bottom_px.x = (a.bottom_px.x * wa + b.bottom_px.x * wb) / sum;
+  }
+  a.bounding_box |= b.bounding_box;
+  a.area_px += b.area_px;
+  a.moving_px += b.moving_px;
 }
 
 }  // namespace argus::vision

@@ -35,6 +35,11 @@ struct Blob {
   int moving_px = 0;
 };
 
+/// `b` folded into `a` (parts of one object): areas and changed pixels add, the centroid is
+/// area-weighted, the box is the union, the foot point is the lower one's (on the same row,
+/// within half a pixel: area-weighted x).
+void fold_into(Blob& a, const Blob& b);
+
 /// Binary motion mask (CV_8UC1, 0 or 255) of the two frames.
 /// @throws argus::Error (kUsage) on empty, NaN or differently sized frames or bad params.
 [[nodiscard]] cv::Mat motion_mask(const cv::Mat& frame_a, const cv::Mat& frame_b,

@@ -326,25 +326,6 @@ void MotionDetector::absorb(int label, const cv::Rect& box) {
   }
 }
 
-namespace {
-
-// b's parts folded into a: areas and changed pixels add, the centroid is area-weighted, the
-// box is the union, the foot point is the lower one's (the same row: area-weighted).
-void fold(vision::Blob& a, const vision::Blob& b) {
-  const double wa = a.area_px, wb = b.area_px, sum = std::max(1.0, wa + wb);
-  a.centroid_px = (a.centroid_px * wa + b.centroid_px * wb) / sum;
-  if (b.bottom_px.y > a.bottom_px.y + 0.5) {
-    a.bottom_px = b.bottom_px;
-  } else if (std::abs(b.bottom_px.y - a.bottom_px.y) <= 0.5) {
-    a.bottom_px.x = (a.bottom_px.x * wa + b.bottom_px.x * wb) / sum;
-  }
-  a.bounding_box |= b.bounding_box;
-  a.area_px += b.area_px;
-  a.moving_px += b.moving_px;
-}
-
-}  // namespace
-
 // Parts of one object stacked in a column: merged while any pair qualifies (a head, a coat
 // and legs come apart where the clothes match the scene behind). Pairs in raster order, so
 // the result does not depend on anything but the blobs. Above 256 blobs (a flickering view)
@@ -366,7 +347,7 @@ void MotionDetector::group_parts(std::vector<vision::Blob>& blobs) const {
     for (std::size_t i = 0; i < blobs.size() && !merged; ++i) {
       for (std::size_t j = i + 1; j < blobs.size(); ++j) {
         if (joinable(blobs[i].bounding_box, blobs[j].bounding_box)) {
-          fold(blobs[i], blobs[j]);
+          vision::fold_into(blobs[i], blobs[j]);
           blobs.erase(blobs.begin() + static_cast<std::ptrdiff_t>(j));
           merged = true;
           break;

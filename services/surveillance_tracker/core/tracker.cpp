@@ -13,16 +13,14 @@ constexpr double kForbidden = std::numeric_limits<double>::infinity();
 
 Eigen::Vector2d to_eigen(const cv::Point2d& p) { return {p.x, p.y}; }
 
-// b folded into a (one object's fragments): areas add, the centroid is area-weighted, the box
-// is the union, the foot point is the lower one's.
-void fold_blob(vision::Blob& a, const vision::Blob& b) {
-  const double wa = a.area_px, wb = b.area_px, sum = std::max(1.0, wa + wb);
-  a.centroid_px = (a.centroid_px * wa + b.centroid_px * wb) / sum;
-  if (b.bottom_px.y > a.bottom_px.y) a.bottom_px = b.bottom_px;
-  a.bounding_box |= b.bounding_box;
-  a.area_px += b.area_px;
-  a.moving_px += b.moving_px;
+// A box in input pixels as the mask pixels it covers (scale: input px per mask px), clipped.
+cv::Rect mask_rect(const cv::Rect2d& box, double scale, cv::Size mask_size) {
+  return cv::Rect(cv::Point(static_cast<int>(std::floor(box.x / scale)), static_cast<int>(std::floor(box.y / scale))),
+                  cv::Point(static_cast<int>(std::ceil((box.x + box.width) / scale)),
+                            static_cast<int>(std::ceil((box.y + box.height) / scale)))) &
+         cv::Rect({0, 0}, mask_size);
 }
+
 
 }  // namespace
 
@@ -150,14 +148,9 @@ bool MultiTargetTracker::split_from_group(int i, const cv::Rect2d& group, const 
   const cv::Mat& mask = *fg.mask;
   const double s = fg.scale;
   cv::Rect2d box = predicted_box_[idx(i)];
-  const cv::Rect bounds({0, 0}, mask.size());
   double count = 0;
   for (int step = 0; step < 3; ++step) {
-    const cv::Rect2d area = box & group;
-    const cv::Rect w = cv::Rect(cv::Point(static_cast<int>(std::floor(area.x / s)), static_cast<int>(std::floor(area.y / s))),
-                                cv::Point(static_cast<int>(std::ceil((area.x + area.width) / s)),
-                                          static_cast<int>(std::ceil((area.y + area.height) / s)))) &
-                       bounds;
+    const cv::Rect w = mask_rect(box & group, s, mask.size());
     double sx = 0, sy = 0;
     count = 0;
     for (int y = w.y; y < w.y + w.height; ++y) {
@@ -222,7 +215,7 @@ void MultiTargetTracker::merge_fragments(std::span<const vision::Blob> blobs) {
       // in from the border does).
       const cv::Rect2d u = cv::Rect2d(z.blob.bounding_box | blobs[j].bounding_box);
       if (u.area() <= 1.25 * predicted_box_[idx(owner)].area()) {
-        fold_blob(z.blob, blobs[j]);
+        vision::fold_into(z.blob, blobs[j]);
         z.parts.push_back(static_cast<int>(j));
         continue;
       }
@@ -257,10 +250,7 @@ bool MultiTargetTracker::histogram(const cv::Rect2d& box, const Foreground& fg, 
   out.fill(0.0F);
   if (fg.mask == nullptr || fg.grey == nullptr || fg.mask->size() != fg.grey->size()) return false;
   const double s = fg.scale;
-  const cv::Rect w = cv::Rect(cv::Point(static_cast<int>(std::floor(box.x / s)), static_cast<int>(std::floor(box.y / s))),
-                              cv::Point(static_cast<int>(std::ceil((box.x + box.width) / s)),
-                                        static_cast<int>(std::ceil((box.y + box.height) / s)))) &
-                     cv::Rect({0, 0}, fg.mask->size());
+  const cv::Rect w = mask_rect(box, s, fg.mask->size());
   int n = 0;
   for (int y = w.y; y < w.y + w.height; ++y) {
     const uint8_t* m = fg.mask->ptr<uint8_t>(y);
